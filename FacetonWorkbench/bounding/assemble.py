@@ -1,0 +1,199 @@
+"""From bounded polygons to a conforming, consistently oriented :class:`Mesh`.
+
+Steps
+-----
+1. Faces in canonical order (by the owners' geometric rank), so that the output does not
+   depend on input order.
+2. Vertices closer than the merge tolerance are fused (grid clustering); a cluster is
+   represented by its lowest-ranked member. Edges that collapse are dropped, and a face
+   left with fewer than three distinct vertices vanishes.
+3. T-junctions: a vertex lying inside an edge of another face is inserted into that edge.
+   A T-vertex of face A can only come from a face that A bounds or that bounds A (the
+   two polygons met along their common line), so the candidates are the vertices of
+   those faces lying on A's plane.
+4. Orientation: faces start wound counter-clockwise about their faceton's normal; the
+   winding is made consistent across every edge shared by exactly two faces (breadth
+   first from each component's first face), and a closed component is turned so that its
+   volume is positive (normals outwards). Edges shared by more than two faces do not
+   propagate orientation (they are non-manifold).
+"""
+
+from __future__ import annotations
+
+from collections import deque
+
+import numpy as np
+
+from . import polygon as P
+from .mesh import Mesh
+from .spatial import clusters
+
+
+def _source(label, names):
+    if label >= 0:
+        return names[label]
+    return "ground" if label == P.GROUND else ""
+
+
+def assemble(setup, polys, labels) -> Mesh:
+    names = setup.names
+    order = sorted(range(setup.n), key=lambda i: int(setup.rank[i]))
+    faces_src = []
+    empty = []
+    for i in order:
+        poly = polys[i]
+        nx, ny, nz = setup.N[i]
+        if len(poly) < 3 or P.area(poly, nx, ny, nz) <= setup.merge ** 2:
+            empty.append(names[i])
+            continue
+        faces_src.append(i)
+    if not faces_src:
+        return Mesh(np.zeros((0, 3)), [], [], empty=tuple(sorted(empty)))
+
+    # 1-2. fuse vertices
+    counts = [len(polys[i]) for i in faces_src]
+    flat = np.array([v for i in faces_src for v in polys[i]], dtype=float)
+    lab = clusters(flat, setup.merge)
+    uniq, inverse = np.unique(lab, return_inverse=True)
+    verts = flat[uniq]
+    inv = inverse.tolist()
+    faces, flabels, owners_idx = [], [], []
+    pos = 0
+    for i, m in zip(faces_src, counts):
+        ids = inv[pos:pos + m]
+        labs = list(labels[i])
+        pos += m
+        # drop collapsed edges (consecutive equal ids)
+        out_ids, out_labs = [], []
+        for k in range(m):
+            if ids[k] == ids[(k + 1) % m]:
+                continue
+            out_ids.append(ids[k])
+            out_labs.append(labs[k])
+        if len(set(out_ids)) < 3:
+            empty.append(names[i])
+            continue
+        faces.append(out_ids)
+        flabels.append(out_labs)
+        owners_idx.append(i)
+
+    # 3. T-junctions
+    _insert_t_vertices(setup, verts, faces, flabels, owners_idx)
+
+    # 4. orientation
+    _orient(verts, faces, flabels)
+
+    box = tuple(fi for fi, labs in enumerate(flabels) if P.BOX in labs)
+    sources = [tuple(_source(l, names) for l in labs) for labs in flabels]
+    return Mesh(verts, [tuple(f) for f in faces], [names[i] for i in owners_idx],
+                box_faces=box, edge_sources=sources, empty=tuple(sorted(empty)))
+
+
+def _insert_t_vertices(setup, verts, faces, flabels, owners_idx):
+    face_of = {o: fi for fi, o in enumerate(owners_idx)}
+    neigh = [set() for _ in faces]
+    for fi, labs in enumerate(flabels):
+        for l in labs:
+            fj = face_of.get(l)
+            if fj is not None and fj != fi:
+                neigh[fi].add(fj)
+                neigh[fj].add(fi)
+    tol = setup.merge
+    N, D = setup.N, setup.D
+    for fi, f in enumerate(faces):
+        if not neigh[fi]:
+            continue
+        own = set(f)
+        cand = {v for fj in neigh[fi] for v in faces[fj]} - own
+        if not cand:
+            continue
+        cand = np.fromiter(cand, dtype=np.int64)
+        o = owners_idx[fi]
+        on = np.abs(verts[cand] @ N[o] - D[o]) <= tol
+        cand = cand[on]
+        if len(cand) == 0:
+            continue
+        C = verts[cand]
+        m = len(f)
+        A = verts[f]
+        B = verts[f[1:] + f[:1]]
+        E = B - A
+        L2 = np.einsum("ij,ij->i", E, E)
+        # parameter of each candidate on each edge, and its distance from the edge line
+        t = np.einsum("kij,ij->ki", C[:, None, :] - A[None, :, :], E) / L2[None, :]
+        foot = A[None, :, :] + t[:, :, None] * E[None, :, :]
+        dist = np.linalg.norm(C[:, None, :] - foot, axis=2)
+        edge_len = np.sqrt(L2)[None, :]
+        hit = (dist <= tol) & (t * edge_len > tol) & ((1.0 - t) * edge_len > tol)
+        if not hit.any():
+            continue
+        new_ids, new_labs = [], []
+        for k in range(m):
+            new_ids.append(f[k])
+            new_labs.append(flabels[fi][k])
+            rows = np.nonzero(hit[:, k])[0]
+            if len(rows):
+                for r in rows[np.argsort(t[rows, k])]:
+                    new_ids.append(int(cand[r]))
+                    new_labs.append(flabels[fi][k])
+        faces[fi] = new_ids
+        flabels[fi] = new_labs
+
+
+def _orient(verts, faces, flabels):
+    edge_faces = {}
+    for fi, f in enumerate(faces):
+        m = len(f)
+        for k in range(m):
+            a, b = f[k], f[(k + 1) % m]
+            key = (a, b) if a < b else (b, a)
+            edge_faces.setdefault(key, []).append((fi, a < b))
+    flip = [None] * len(faces)
+    for seed in range(len(faces)):
+        if flip[seed] is not None:
+            continue
+        flip[seed] = False
+        comp = [seed]
+        queue = deque([seed])
+        closed = True
+        while queue:
+            fi = queue.popleft()
+            f = faces[fi]
+            m = len(f)
+            for k in range(m):
+                a, b = f[k], f[(k + 1) % m]
+                key = (a, b) if a < b else (b, a)
+                users = edge_faces[key]
+                if len(users) != 2:
+                    closed = False
+                    continue
+                (g, gdir), = [u for u in users if u[0] != fi] or [(fi, a < b)]
+                if g == fi:
+                    closed = False
+                    continue
+                mine = (a < b) ^ flip[fi]
+                want = not mine
+                if flip[g] is None:
+                    flip[g] = gdir ^ want
+                    comp.append(g)
+                    queue.append(g)
+        if closed and _volume(verts, faces, comp, flip) < 0:
+            for fi in comp:
+                flip[fi] = not flip[fi]
+    for fi, fl in enumerate(flip):
+        if fl:
+            faces[fi] = faces[fi][::-1]
+            labs = flabels[fi]
+            # edge k of the reversed face is the old edge m-2-k (labels shift by one)
+            flabels[fi] = labs[::-1][1:] + labs[::-1][:1]
+
+
+def _volume(verts, faces, comp, flip):
+    total = 0.0
+    for fi in comp:
+        f = faces[fi][::-1] if flip[fi] else faces[fi]
+        pts = verts[f]
+        p0 = pts[0]
+        cr = np.cross(pts[1:-1] - p0, pts[2:] - p0)
+        total += float((cr @ p0).sum())
+    return total

@@ -1,0 +1,465 @@
+"""Bounding plain facetons: section 5.1 of the paper, made precise.
+
+Semantics (the paper leaves these open; each is a decision of this implementation)
+--------------------------------------------------------------------------------------
+1. **Region.** Every plane is clipped to the *region*: the scene box intersected with the
+   ground half-space ``z >= ground``. The scene box is the bounding box of the faceton
+   points grown on every side by ``margin`` (default: the diagonal of the points' bounding
+   box, so a convex polytope circumscribing a sphere through the points fits whenever its
+   vertices are within 3.4 sphere radii of the centre; 1000 mm when all points coincide).
+   A faceton whose plane *is* the ground plane keeps the whole bottom of the region (the
+   side test is closed), so a floor faceton on the ground works.
+2. **Below ground.** A faceton whose point is below the ground is bounded like any other:
+   its face is the part of its plane inside the region, and its point still decides which
+   side it keeps. A horizontal faceton below the ground has no face; it is listed in
+   ``Mesh.empty``.
+3. **Order.** Pairs are processed by the distance between their points, closest first.
+   Distances are compared after rounding to the kernel tolerance, and ties are broken by
+   geometry: the facetons' lexicographic rank by (point, normal). Names break ties only
+   between facetons with identical point and normal, whose results are identical anyway.
+   Permuting or renaming the input never changes the mesh.
+4. **Cut.** For a pair (A, B) with non-parallel planes and common line L: the chord of a
+   polygon is its intersection with L (polygons are closed, so an edge lying on L is a
+   chord). If the two chords overlap over a positive length, A is clipped to the side of
+   B's plane that holds p_A, and B to the side of A's plane that holds p_B. A point lying
+   on the other plane (within tolerance) has no side: that polygon is left as it is.
+5. **Parallel and coplanar.** Parallel, distinct planes never interact. Coplanar facetons
+   whose current polygons overlap with positive area are split at the perpendicular
+   bisector of their points, each keeping its own side (faces stay convex, each has one
+   owner, and two roof facetons of an L-shaped house close it). Coplanar facetons with
+   coincident points (duplicates) do not interact.
+6. **Tolerances** scale with the scene: ``eps = 1e-9 * S`` for side tests and ``merge =
+   1e-6 * S`` for fusing vertices and for "positive length", where S is the diagonal of
+   the scene box; huge (1e7 mm) and tiny (1 mm) scenes behave alike.
+
+Speed
+-----
+A pair can only cut if its polygons reach each other: ``|p_A - p_B| <= r_A + r_B`` with
+r the largest distance from a faceton's point to its polygon's vertices. Polygons only
+shrink, so once this fails it fails for good. Pairs are therefore generated lazily in
+distance bands (each band twice as long as the one before) and only for facetons whose
+polygon is still large enough to reach that far; band pairs are screened in blocks by
+vectorised tests against the polygons as they stand (radius, plane distance, then the
+exact chord test on padded arrays), and only pairs that pass go through the sequential
+loop. A pair whose screening is stale (one of its polygons changed earlier in the
+block) is re-tested exactly. The result is the same as processing every pair in order.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import List, Sequence
+
+import numpy as np
+
+from . import polygon as P
+from .assemble import assemble
+from .faceton import Faceton
+from .mesh import Mesh
+from .spatial import neighbours
+
+#: below this many facetons all pairs are generated at once (cheaper than bands)
+ALL_PAIRS_MAX = 160
+DEFAULT_MARGIN = 1000.0  # mm, used when the points span nothing
+
+
+class Setup:
+    """Per-scene arrays and tolerances shared by the steps of one bounding run."""
+
+    def __init__(self, facetons: Sequence[Faceton], ground: float, margin: float | None):
+        self.facetons = list(facetons)
+        n = len(self.facetons)
+        self.n = n
+        self.names = [f.name for f in self.facetons]
+        self.P = np.array([f.point for f in self.facetons], dtype=float).reshape(n, 3)
+        self.N = np.array([f.normal for f in self.facetons], dtype=float).reshape(n, 3)
+        self.D = np.einsum("ij,ij->i", self.P, self.N)
+        self.ground = float(ground)
+        lo = self.P.min(axis=0)
+        hi = self.P.max(axis=0)
+        diag = float(np.linalg.norm(hi - lo))
+        if margin is None:
+            margin = diag if diag > 0 else DEFAULT_MARGIN
+        margin = float(margin)
+        if not margin > 0 or not math.isfinite(margin):
+            raise ValueError(f"bound: margin must be a positive length, got {margin!r}")
+        self.box_lo = lo - margin
+        self.box_hi = hi + margin
+        self.scale = float(np.linalg.norm(self.box_hi - self.box_lo))
+        self.eps = 1e-9 * self.scale
+        self.merge = 1e-6 * self.scale
+        self.quantum = self.eps  # distances are compared in units of this
+        self.rank = self._geometric_rank()
+
+    def _geometric_rank(self) -> np.ndarray:
+        names = np.array(self.names, dtype=object)
+        name_rank = np.argsort(np.argsort(names, kind="stable"), kind="stable")
+        order = np.lexsort((name_rank, self.N[:, 2], self.N[:, 1], self.N[:, 0],
+                            self.P[:, 2], self.P[:, 1], self.P[:, 0]))
+        rank = np.empty(self.n, dtype=np.int64)
+        rank[order] = np.arange(self.n)
+        return rank
+
+
+def validate(facetons) -> List[Faceton]:
+    out = []
+    seen = set()
+    for i, f in enumerate(facetons):
+        if not isinstance(f, Faceton):
+            raise ValueError(f"bound: item {i} is not a Faceton: {f!r}")
+        if f.name in seen:
+            raise ValueError(f"faceton {f.name!r}: duplicate name")
+        seen.add(f.name)
+        out.append(f)
+    return out
+
+
+# -- initial polygons -----------------------------------------------------------------------
+def _basis(normals: np.ndarray):
+    """Orthonormal (e1, e2) per normal with e1 x e2 = n."""
+    helper = np.where(np.abs(normals[:, [0]]) < 0.9, [[1.0, 0.0, 0.0]], [[0.0, 1.0, 0.0]])
+    e1 = np.cross(normals, helper)
+    e1 /= np.linalg.norm(e1, axis=1, keepdims=True)
+    e2 = np.cross(normals, e1)
+    return e1, e2
+
+
+def _clip_all(V, cnt, lab, n, d, new_label, eps):
+    """Vectorised Sutherland-Hodgman: clip every padded polygon to ``n . x >= d``."""
+    k, cap = cnt.shape[0], V.shape[1]
+    idx = np.arange(cap)[None, :]
+    valid = idx < cnt[:, None]
+    nxt = np.where(idx + 1 < cnt[:, None], idx + 1, 0)
+    s = V @ n - d
+    s = np.where(valid, s, 0.0)
+    sb = np.take_along_axis(s, nxt, axis=1)
+    inside = valid & (s >= -eps)
+    crossing = valid & (((s > eps) & (sb < -eps)) | ((s < -eps) & (sb > eps)))
+    Vb = np.take_along_axis(V, nxt[:, :, None], axis=1)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        w = np.where(crossing, s / (s - sb), 0.0)
+    X = V + (Vb - V) * w[:, :, None]
+    # candidates: slot 2k = vertex k (if inside), slot 2k+1 = crossing point on edge k
+    pts = np.stack([V, X], axis=2).reshape(k, 2 * cap, 3)
+    lab_v = np.where((sb >= -eps) | (s > eps), lab, new_label)
+    lab_x = np.where(s > eps, new_label, lab)
+    labs = np.stack([lab_v, lab_x], axis=2).reshape(k, 2 * cap)
+    keep = np.stack([inside, crossing], axis=2).reshape(k, 2 * cap)
+    order = np.argsort(~keep, axis=1, kind="stable")
+    pts = np.take_along_axis(pts, order[:, :, None], axis=1)
+    labs = np.take_along_axis(labs, order, axis=1)
+    new_cnt = keep.sum(axis=1)
+    width = max(int(new_cnt.max(initial=0)), 1)
+    return pts[:, :width].copy(), new_cnt, labs[:, :width].copy()
+
+
+def initial_polygons(setup: Setup):
+    """Each plane clipped to the region (scene box and ground), as Python polygon lists."""
+    n = setup.n
+    lo = setup.box_lo.copy()
+    hi = setup.box_hi.copy()
+    ground_low = max(lo[2], setup.ground)
+    centre = 0.5 * (lo + hi)
+    e1, e2 = _basis(setup.N)
+    c = centre[None, :] - ((centre @ setup.N.T) - setup.D)[:, None] * setup.N
+    h = setup.scale
+    corners = np.stack([c - h * e1 - h * e2, c + h * e1 - h * e2,
+                        c + h * e1 + h * e2, c - h * e1 + h * e2], axis=1)
+    V = corners
+    cnt = np.full(n, 4, dtype=np.int64)
+    lab = np.full((n, 4), P.BOX, dtype=np.int64)
+    planes = [((1, 0, 0), lo[0], P.BOX), ((-1, 0, 0), -hi[0], P.BOX),
+              ((0, 1, 0), lo[1], P.BOX), ((0, -1, 0), -hi[1], P.BOX),
+              ((0, 0, -1), -hi[2], P.BOX)]
+    if setup.ground >= lo[2]:
+        planes.append(((0, 0, 1), ground_low, P.GROUND))
+    else:
+        planes.append(((0, 0, 1), lo[2], P.BOX))
+    for normal, d, label in planes:
+        V, cnt, lab = _clip_all(V, cnt, lab, np.array(normal, float), d, label, setup.eps)
+    polys, labels = [], []
+    Vl = V.tolist()
+    Ll = lab.tolist()
+    for i in range(n):
+        m = int(cnt[i])
+        poly, labs = P.dedupe([tuple(v) for v in Vl[i][:m]], Ll[i][:m], setup.merge)
+        if len(poly) < 3:
+            poly, labs = [], []
+        polys.append(poly)
+        labels.append(labs)
+    return polys, labels
+
+
+# -- the loop -------------------------------------------------------------------------------
+class State:
+    """The polygons as they are cut, mirrored into padded arrays for block screening."""
+
+    def __init__(self, setup: Setup, polys, labels):
+        self.s = setup
+        self.polys = polys
+        self.labels = labels
+        cap = max(8, max((len(p) for p in polys), default=0) + 2)
+        self.V = np.zeros((setup.n, cap, 3))
+        self.cnt = np.zeros(setup.n, dtype=np.int64)
+        self.r = np.zeros(setup.n)
+        self.pts = [tuple(p) for p in setup.P.tolist()]
+        self.nrm = [tuple(v) for v in setup.N.tolist()]
+        self.off = setup.D.tolist()
+        for i in range(setup.n):
+            self._sync(i)
+
+    def _sync(self, i):
+        poly = self.polys[i]
+        m = len(poly)
+        if m > self.V.shape[1]:
+            grown = np.zeros((self.V.shape[0], 2 * m, 3))
+            grown[:, : self.V.shape[1]] = self.V
+            self.V = grown
+        if m:
+            self.V[i, :m] = poly
+        self.cnt[i] = m
+        self.r[i] = P.radius(poly, self.pts[i]) if m else 0.0
+
+    # exact scalar test + cut for one pair; returns True when a polygon changed
+    def process(self, i, j) -> bool:
+        pi, pj = self.polys[i], self.polys[j]
+        if not pi or not pj:
+            return False
+        s = self.s
+        ni, nj = self.nrm[i], self.nrm[j]
+        ux = ni[1] * nj[2] - ni[2] * nj[1]
+        uy = ni[2] * nj[0] - ni[0] * nj[2]
+        uz = ni[0] * nj[1] - ni[1] * nj[0]
+        ln = math.sqrt(ux * ux + uy * uy + uz * uz)
+        if ln < 1e-12:
+            return self._coplanar(i, j)
+        ux, uy, uz = ux / ln, uy / ln, uz / ln
+        si = P.signed(pi, nj[0], nj[1], nj[2], self.off[j])
+        ci = P.chord(pi, si, ux, uy, uz, s.eps)
+        if ci is None:
+            return False
+        sj = P.signed(pj, ni[0], ni[1], ni[2], self.off[i])
+        cj = P.chord(pj, sj, ux, uy, uz, s.eps)
+        if cj is None or min(ci[1], cj[1]) - max(ci[0], cj[0]) <= s.merge:
+            return False
+        changed = False
+        changed |= self._cut(i, si, j)
+        changed |= self._cut(j, sj, i)
+        return changed
+
+    def _cut(self, i, s_i, j) -> bool:
+        """Clip polygon i by plane j, keeping the side of i's point."""
+        p = self.pts[i]
+        nj = self.nrm[j]
+        side = p[0] * nj[0] + p[1] * nj[1] + p[2] * nj[2] - self.off[j]
+        if abs(side) <= self.s.eps:
+            return False
+        if side < 0:
+            s_i = [-x for x in s_i]
+        if min(s_i) >= -self.s.eps:
+            return False  # already on its side
+        poly, labs = P.clip(self.polys[i], self.labels[i], s_i, j, self.s.eps, self.s.merge)
+        if len(poly) < 3:
+            poly, labs = [], []
+        self.polys[i], self.labels[i] = poly, labs
+        self._sync(i)
+        return True
+
+    def _coplanar(self, i, j) -> bool:
+        s = self.s
+        ni, nj = self.nrm[i], self.nrm[j]
+        dot = ni[0] * nj[0] + ni[1] * nj[1] + ni[2] * nj[2]
+        dj = self.off[j] if dot > 0 else -self.off[j]
+        if abs(self.off[i] - dj) > s.eps:
+            return False  # parallel, distinct
+        pi, pj = self.pts[i], self.pts[j]
+        wx, wy, wz = pj[0] - pi[0], pj[1] - pi[1], pj[2] - pi[2]
+        # in-plane direction from p_i to p_j
+        k = wx * ni[0] + wy * ni[1] + wz * ni[2]
+        wx, wy, wz = wx - k * ni[0], wy - k * ni[1], wz - k * ni[2]
+        ln = math.sqrt(wx * wx + wy * wy + wz * wz)
+        if ln <= s.merge:
+            return False  # coincident points: duplicates do not interact
+        if not self._overlap(i, j, dot):
+            return False
+        wx, wy, wz = wx / ln, wy / ln, wz / ln
+        mid = 0.5 * ((pi[0] + pj[0]) * wx + (pi[1] + pj[1]) * wy + (pi[2] + pj[2]) * wz)
+        changed = False
+        for a, sign in ((i, -1.0), (j, 1.0)):
+            poly = self.polys[a]
+            sa = P.signed(poly, wx, wy, wz, mid, sign)
+            if min(sa) < -s.eps:
+                newp, labs = P.clip(poly, self.labels[a], sa, j if a == i else i, s.eps, s.merge)
+                if len(newp) < 3:
+                    newp, labs = [], []
+                self.polys[a], self.labels[a] = newp, labs
+                self._sync(a)
+                changed = True
+        return changed
+
+    def _overlap(self, i, j, dot) -> bool:
+        ni = self.nrm[i]
+        pj = self.polys[j] if dot > 0 else self.polys[j][::-1]
+        return P.overlap_area(self.polys[i], pj, ni, self.s.eps, self.s.merge) > self.s.merge ** 2
+
+
+def _screen(state: State, ii: np.ndarray, jj: np.ndarray, dist: np.ndarray) -> np.ndarray:
+    """Vectorised screening of pairs against the current polygons.
+
+    Returns a boolean per pair: False means the pair certainly does not cut now (and so
+    never will: polygons only shrink); True means it may, to be settled exactly.
+    """
+    s = state.s
+    r = state.r
+    ok = (dist <= r[ii] + r[jj] + s.merge) & (state.cnt[ii] > 0) & (state.cnt[jj] > 0)
+    if not ok.any():
+        return ok
+    idx = np.nonzero(ok)[0]
+    a, b = ii[idx], jj[idx]
+    Na, Nb = s.N[a], s.N[b]
+    # plane of b within reach of polygon a, and vice versa
+    pa, pb = s.P[a], s.P[b]
+    close = (np.abs(np.einsum("ij,ij->i", pa, Nb) - s.D[b]) <= r[a] + s.merge) & \
+            (np.abs(np.einsum("ij,ij->i", pb, Na) - s.D[a]) <= r[b] + s.merge)
+    u = np.cross(Na, Nb)
+    ln = np.linalg.norm(u, axis=1)
+    parallel = ln < 1e-12
+    # parallel pairs can only interact when coplanar: settled by the scalar path
+    exact = close & ~parallel
+    res = close & parallel
+    if exact.any():
+        e = np.nonzero(exact)[0]
+        ue = u[e] / ln[e, None]
+        lo_a, hi_a = _chords(state, a[e], Nb[e], s.D[b[e]], ue)
+        lo_b, hi_b = _chords(state, b[e], Na[e], s.D[a[e]], ue)
+        res[e] = (np.minimum(hi_a, hi_b) - np.maximum(lo_a, lo_b)) > s.merge
+    ok[idx] = res
+    return ok
+
+
+def _chords(state: State, rows, n, d, u):
+    """Vectorised :func:`polygon.chord` for polygons ``rows`` against planes (n, d)."""
+    eps = state.s.eps
+    cnt = state.cnt[rows]
+    cap = int(cnt.max())
+    V = state.V[rows, :cap]
+    idx = np.arange(cap)[None, :]
+    valid = idx < cnt[:, None]
+    nxt = np.where(idx + 1 < cnt[:, None], idx + 1, 0)
+    s = np.einsum("kvc,kc->kv", V, n) - d[:, None]
+    t = np.einsum("kvc,kc->kv", V, u)
+    sb = np.take_along_axis(s, nxt, axis=1)
+    tb = np.take_along_axis(t, nxt, axis=1)
+    on = valid & (np.abs(s) <= eps)
+    cross = valid & (((s > eps) & (sb < -eps)) | ((s < -eps) & (sb > eps)))
+    with np.errstate(divide="ignore", invalid="ignore"):
+        tx = t + (tb - t) * np.where(cross, s / (s - sb), 0.0)
+    inf = np.inf
+    lo = np.minimum(np.where(on, t, inf).min(axis=1), np.where(cross, tx, inf).min(axis=1))
+    hi = np.maximum(np.where(on, t, -inf).max(axis=1), np.where(cross, tx, -inf).max(axis=1))
+    return lo, hi
+
+
+def _order(setup: Setup, ii, jj, dq):
+    ri, rj = setup.rank[ii], setup.rank[jj]
+    gmin, gmax = np.minimum(ri, rj), np.maximum(ri, rj)
+    return np.lexsort((gmax, gmin, dq))
+
+
+def _run_pairs(state: State, ii, jj, dist, stats):
+    """Process the given pairs (already in order) in screened blocks."""
+    total = len(ii)
+    start = 0
+    block = 64
+    while start < total:
+        stop = min(total, start + block)
+        bi, bj, bd = ii[start:stop], jj[start:stop], dist[start:stop]
+        passed = _screen(state, bi, bj, bd)
+        cand = np.nonzero(passed)[0]
+        stats["screened"] += stop - start
+        stats["candidates"] += len(cand)
+        dirty = set()
+        fired = 0
+        for k in cand.tolist():
+            i, j = int(bi[k]), int(bj[k])
+            if i in dirty or j in dirty:
+                if not _screen(state, bi[k:k + 1], bj[k:k + 1], bd[k:k + 1])[0]:
+                    continue
+            if state.process(i, j):
+                dirty.add(i)
+                dirty.add(j)
+                fired += 1
+        stats["cuts"] += fired
+        # grow blocks while few pairs survive screening (stale screens cost scalar re-tests)
+        if len(cand) * 4 < stop - start:
+            block = min(8192, block * 2)
+        start = stop
+
+
+def _all_pairs(setup: Setup):
+    ii, jj = np.triu_indices(setup.n, k=1)
+    diff = setup.P[ii] - setup.P[jj]
+    dist = np.sqrt(np.einsum("ij,ij->i", diff, diff))
+    dq = np.rint(dist / setup.quantum).astype(np.int64)
+    o = _order(setup, ii, jj, dq)
+    return ii[o], jj[o], dist[o]
+
+
+def _banded(state: State, stats):
+    """Generate pairs band by band, only where a polygon can still reach that far."""
+    s = state.s
+    pts_diag = float(np.linalg.norm(s.P.max(axis=0) - s.P.min(axis=0)))
+    if pts_diag == 0:
+        return
+    q = s.quantum
+    width = pts_diag / max(1.0, s.n ** (1.0 / 3.0))
+    lo_q = -1  # exclusive lower bound of the band, in quanta
+    while True:
+        live = state.cnt > 0
+        if not live.any():
+            return
+        rmax = float(state.r[live].max())
+        if lo_q * q > 2 * rmax + s.merge:
+            return
+        hi_q = int(math.ceil(width / q))
+        big = np.nonzero(live & (state.r > 0.5 * lo_q * q - s.merge))[0]
+        if len(big):
+            qi, qj = neighbours(s.P, hi_q * q + q, big)
+            isbig = np.zeros(s.n, bool)
+            isbig[big] = True
+            keep = live[qj] & (~isbig[qj] | (qi < qj))
+            qi, qj = qi[keep], qj[keep]
+            diff = s.P[qi] - s.P[qj]
+            dist = np.sqrt(np.einsum("ij,ij->i", diff, diff))
+            dq = np.rint(dist / q).astype(np.int64)
+            keep = (dq > lo_q) & (dq <= hi_q) & (dist <= state.r[qi] + state.r[qj] + s.merge)
+            qi, qj, dist, dq = qi[keep], qj[keep], dist[keep], dq[keep]
+            a, b = np.minimum(qi, qj), np.maximum(qi, qj)
+            o = _order(s, a, b, dq)
+            stats["bands"] += 1
+            _run_pairs(state, a[o], b[o], dist[o], stats)
+        lo_q = hi_q
+        width *= 2.0
+
+
+def bound_plain(facetons: Sequence[Faceton], ground: float = 0.0, margin: float | None = None,
+                stats: dict | None = None) -> Mesh:
+    """Bound plain facetons (section 5.1). See the module docstring for the semantics."""
+    facetons = validate(facetons)
+    if not facetons:
+        return Mesh(np.zeros((0, 3)), [], [])
+    ground = float(ground)
+    if not math.isfinite(ground):
+        raise ValueError(f"bound: ground must be finite, got {ground!r}")
+    setup = Setup(facetons, ground, margin)
+    polys, labels = initial_polygons(setup)
+    state = State(setup, polys, labels)
+    st = {"screened": 0, "candidates": 0, "cuts": 0, "bands": 0}
+    if setup.n <= ALL_PAIRS_MAX:
+        ii, jj, dist = _all_pairs(setup)
+        _run_pairs(state, ii, jj, dist, st)
+    else:
+        _banded(state, st)
+    if stats is not None:
+        stats.update(st)
+    return assemble(setup, state.polys, state.labels)

@@ -1,0 +1,156 @@
+"""Convex polygons in 3D: the scalar operations of the kernel's sequential loop.
+
+A polygon is a list of vertices (3-tuples of floats), wound counter-clockwise about its
+faceton's normal, with one label per edge (edge k runs from vertex k to vertex k+1). A
+label says what bounds the edge: a faceton index (>= 0), :data:`BOX` or :data:`GROUND`.
+
+These functions work on plain Python floats: the polygons are small (3 to ~12 vertices)
+and per-call numpy overhead would dominate. The batched, vectorised counterparts that
+screen whole blocks of pairs live in :mod:`.kernel`.
+"""
+
+from __future__ import annotations
+
+import math
+
+BOX = -1
+GROUND = -2
+
+
+def signed(poly, nx, ny, nz, d, side=1.0):
+    return [side * (v[0] * nx + v[1] * ny + v[2] * nz - d) for v in poly]
+
+
+def chord(poly, s, ux, uy, uz, eps):
+    """Interval (t0, t1) of the polygon's intersection with the plane whose signed vertex
+    distances are ``s``, measured along ``u``; None when they do not meet.
+
+    The polygon is closed: a vertex within ``eps`` of the plane belongs to the chord, so a
+    polygon that only touches the line along an edge has that edge as its chord.
+    """
+    t0 = math.inf
+    t1 = -math.inf
+    m = len(poly)
+    for k in range(m):
+        a = poly[k]
+        sa = s[k]
+        if -eps <= sa <= eps:
+            t = a[0] * ux + a[1] * uy + a[2] * uz
+            if t < t0:
+                t0 = t
+            if t > t1:
+                t1 = t
+            continue
+        sb = s[k + 1 - m]
+        if (sa > eps and sb < -eps) or (sa < -eps and sb > eps):
+            b = poly[k + 1 - m]
+            w = sa / (sa - sb)
+            t = ((a[0] + (b[0] - a[0]) * w) * ux + (a[1] + (b[1] - a[1]) * w) * uy
+                 + (a[2] + (b[2] - a[2]) * w) * uz)
+            if t < t0:
+                t0 = t
+            if t > t1:
+                t1 = t
+    if t0 > t1:
+        return None
+    return t0, t1
+
+
+def clip(poly, labels, s, new_label, eps, merge):
+    """Keep the part where ``s >= -eps`` (Sutherland-Hodgman); the new edge gets ``new_label``.
+
+    Consecutive vertices closer than ``merge`` are fused. Returns (poly, labels); a result
+    with fewer than three vertices means the polygon vanished.
+    """
+    out = []
+    lab = []
+    m = len(poly)
+    for k in range(m):
+        a = poly[k]
+        sa = s[k]
+        sb = s[k + 1 - m]
+        if sa >= -eps:
+            out.append(a)
+            if sb >= -eps or sa > eps:
+                lab.append(labels[k])
+            else:
+                lab.append(new_label)
+        if (sa > eps and sb < -eps) or (sa < -eps and sb > eps):
+            b = poly[k + 1 - m]
+            w = sa / (sa - sb)
+            out.append((a[0] + (b[0] - a[0]) * w, a[1] + (b[1] - a[1]) * w,
+                        a[2] + (b[2] - a[2]) * w))
+            lab.append(new_label if sa > eps else labels[k])
+    return dedupe(out, lab, merge)
+
+
+def dedupe(poly, labels, merge):
+    """Fuse consecutive vertices closer than ``merge``; the zero-length edge's label goes."""
+    m2 = merge * merge
+    k = 0
+    while len(poly) > 1 and k < len(poly):
+        a = poly[k]
+        j = (k + 1) % len(poly)
+        b = poly[j]
+        dx = a[0] - b[0]
+        dy = a[1] - b[1]
+        dz = a[2] - b[2]
+        if dx * dx + dy * dy + dz * dz <= m2:
+            labels[k] = labels[j]
+            del poly[j]
+            del labels[j]
+            if j < k:
+                k -= 1
+        else:
+            k += 1
+    return poly, labels
+
+
+def area(poly, nx, ny, nz):
+    """Area of a planar polygon with normal n (Newell)."""
+    sx = sy = sz = 0.0
+    m = len(poly)
+    for k in range(m):
+        a = poly[k]
+        b = poly[k + 1 - m]
+        sx += a[1] * b[2] - a[2] * b[1]
+        sy += a[2] * b[0] - a[0] * b[2]
+        sz += a[0] * b[1] - a[1] * b[0]
+    return 0.5 * (sx * nx + sy * ny + sz * nz)
+
+
+def radius(poly, p):
+    """Largest distance from ``p`` to a vertex: the polygon lies in the ball of this radius."""
+    best = 0.0
+    px, py, pz = p
+    for v in poly:
+        dx = v[0] - px
+        dy = v[1] - py
+        dz = v[2] - pz
+        r = dx * dx + dy * dy + dz * dz
+        if r > best:
+            best = r
+    return math.sqrt(best)
+
+
+def overlap_area(a, b, n, eps, merge):
+    """Area of the intersection of two coplanar convex polygons (both wound about ``n``)."""
+    nx, ny, nz = n
+    poly = list(a)
+    lab = [0] * len(poly)
+    m = len(b)
+    for k in range(m):
+        p = b[k]
+        q = b[k + 1 - m]
+        # inward normal of edge p->q for a polygon wound counter-clockwise about n: n x (q - p)
+        ex, ey, ez = q[0] - p[0], q[1] - p[1], q[2] - p[2]
+        wx, wy, wz = ny * ez - nz * ey, nz * ex - nx * ez, nx * ey - ny * ex
+        ln = math.sqrt(wx * wx + wy * wy + wz * wz)
+        if ln == 0.0:
+            continue
+        wx, wy, wz = wx / ln, wy / ln, wz / ln
+        s = signed(poly, wx, wy, wz, wx * p[0] + wy * p[1] + wz * p[2])
+        poly, lab = clip(poly, lab, s, 0, eps, merge)
+        if len(poly) < 3:
+            return 0.0
+    return area(poly, nx, ny, nz)

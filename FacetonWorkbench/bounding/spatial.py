@@ -1,0 +1,96 @@
+"""Uniform-grid neighbour search in numpy (no scipy in the kernel).
+
+The kernel needs two kinds of proximity query and neither justifies a dependency beyond
+numpy: the faceton pairs within a distance band (pair generation), and the clusters of
+vertices closer than the merge tolerance (mesh assembly). Both are answered by hashing
+points into cubic cells of the query radius and comparing each point with the 27 cells
+around it; everything is vectorised, memory is linear in the number of candidate pairs.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+_OFFSETS = np.array([(i, j, k) for i in (-1, 0, 1) for j in (-1, 0, 1) for k in (-1, 0, 1)],
+                    dtype=np.int64)
+
+
+def _cells(points: np.ndarray, size: float, origin: np.ndarray) -> np.ndarray:
+    return np.floor((points - origin) / size).astype(np.int64)
+
+
+def _keys(cells: np.ndarray, span: np.ndarray) -> np.ndarray:
+    # cells are shifted to be >= 0 (by one cell, so that the -1 neighbour stays >= 0)
+    c = cells + 1
+    return (c[:, 0] * span[1] + c[:, 1]) * span[2] + c[:, 2]
+
+
+def _expand(lo: np.ndarray, hi: np.ndarray):
+    """For ranges [lo, hi): (owner index of each element, element positions)."""
+    counts = hi - lo
+    total = int(counts.sum())
+    if total == 0:
+        return np.zeros(0, np.int64), np.zeros(0, np.int64)
+    owner = np.repeat(np.arange(len(lo)), counts)
+    starts = np.cumsum(counts) - counts
+    pos = np.arange(total) - np.repeat(starts, counts) + np.repeat(lo, counts)
+    return owner, pos
+
+
+def neighbours(points: np.ndarray, radius: float, query: np.ndarray | None = None):
+    """All (q, j) with |points[q] - points[j]| <= radius, q in ``query`` (default all), q != j.
+
+    Returns two int64 arrays (q, j); each unordered pair appears twice when both ends are
+    queried (callers de-duplicate as they need). ``radius`` must be > 0.
+    """
+    n = len(points)
+    if n == 0:
+        return np.zeros(0, np.int64), np.zeros(0, np.int64)
+    origin = points.min(axis=0)
+    cells = _cells(points, radius, origin)
+    span = cells.max(axis=0) + 3
+    if float(span[0]) * float(span[1]) * float(span[2]) > 2 ** 62:
+        raise ValueError("spatial: grid too fine for the scene (radius %g)" % radius)
+    keys = _keys(cells, span)
+    order = np.argsort(keys, kind="stable")
+    skeys = keys[order]
+    q = np.arange(n) if query is None else np.asarray(query, dtype=np.int64)
+    qcells = cells[q]
+    out_q, out_j = [], []
+    for off in _OFFSETS:
+        k = _keys(qcells + off, span)
+        lo = np.searchsorted(skeys, k, "left")
+        hi = np.searchsorted(skeys, k, "right")
+        owner, pos = _expand(lo, hi)
+        if len(owner):
+            out_q.append(q[owner])
+            out_j.append(order[pos])
+    if not out_q:
+        return np.zeros(0, np.int64), np.zeros(0, np.int64)
+    qi = np.concatenate(out_q)
+    qj = np.concatenate(out_j)
+    diff = points[qi] - points[qj]
+    keep = (np.einsum("ij,ij->i", diff, diff) <= radius * radius) & (qi != qj)
+    return qi[keep], qj[keep]
+
+
+def clusters(points: np.ndarray, radius: float) -> np.ndarray:
+    """Label each point with the smallest index of its cluster (single linkage at ``radius``)."""
+    n = len(points)
+    label = np.arange(n)
+    if n < 2:
+        return label
+    a, b = neighbours(points, radius)
+    if len(a) == 0:
+        return label
+    # min-label propagation; chains are short (coincident intersection points), so this
+    # converges in a couple of rounds
+    while True:
+        m = np.minimum(label[a], label[b])
+        new = label.copy()
+        np.minimum.at(new, a, m)
+        np.minimum.at(new, b, m)
+        new = new[new]
+        if np.array_equal(new, label):
+            return label
+        label = new

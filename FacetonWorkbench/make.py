@@ -1,0 +1,166 @@
+"""The scripting API: GUI-free ``make_*`` functions, as Draft's ``draftmake``.
+
+Every function is one undo transaction (joined into the caller's when one is already open)
+and leaves nothing behind when it fails: the transaction is aborted and any object it made
+is removed. Points and normals are in document coordinates; a new object goes into
+``parent`` (a FacetonModel or FacetonGroup), or, when ``parent`` is None, into the
+document's model if it has exactly one, else to the top level of the document.
+
+Under the GUI, each new object is handed to ``FacetonWorkbench.gui.attach_viewprovider``
+(the seam for the GUI layer; absent until that layer exists).
+"""
+
+from __future__ import annotations
+
+import contextlib
+from typing import Iterable, Optional
+
+import FreeCAD
+
+from .objects.common import global_placement, is_faceton, is_group, is_model, parent_of
+from .objects.faceton import Faceton, placement_for
+from .objects.group import FacetonGroup, FacetonModel
+
+__all__ = ["make_model", "make_faceton", "make_group", "transaction", "models"]
+
+
+@contextlib.contextmanager
+def transaction(doc, name: str):
+    """One undo step named ``name``; aborted (and its new objects removed) on error."""
+    own = not doc.HasPendingTransaction
+    before = {o.Name for o in doc.Objects}
+    if own:
+        doc.openTransaction(name)
+    try:
+        yield
+    except BaseException:
+        if own:
+            doc.abortTransaction()
+        # With undo disabled (UndoMode 0, FreeCADCmd's default) abort restores nothing:
+        # remove what this step created so that no half-made object stays.
+        for n in [o.Name for o in doc.Objects if o.Name not in before]:
+            if doc.getObject(n) is not None:
+                doc.removeObject(n)
+        raise
+    else:
+        if own:
+            doc.commitTransaction()
+
+
+def _doc(doc=None, parent=None):
+    if parent is not None:
+        return parent.Document
+    doc = doc or FreeCAD.ActiveDocument
+    if doc is None:
+        doc = FreeCAD.newDocument()
+    return doc
+
+
+def _attach_view(obj):
+    if FreeCAD.GuiUp:
+        try:
+            from .gui import attach_viewprovider
+        except ImportError:
+            return
+        attach_viewprovider(obj)
+
+
+def models(doc):
+    return [o for o in doc.Objects if is_model(o)]
+
+
+def _default_parent(doc, parent):
+    if parent is not None:
+        if not is_group(parent):
+            raise TypeError(f"parent {parent.Name!r} is not a faceton model or group")
+        return parent
+    found = models(doc)
+    return found[0] if len(found) == 1 else None
+
+
+def _adopt(parent, obj):
+    """Put ``obj`` into ``parent`` keeping its placement in document coordinates."""
+    glob = global_placement(obj)
+    old = parent_of(obj)
+    if old is not None:
+        old.removeObject(obj)
+    for o in obj.InList:  # other GeoFeatureGroups (App::Part ...) must let go too
+        if o.hasExtension("App::GeoFeatureGroupExtension") and obj in getattr(o, "Group", []):
+            o.removeObject(obj)
+    if parent is not None:
+        parent.addObject(obj)
+        obj.Placement = global_placement(parent).inverse().multiply(glob)
+    else:
+        obj.Placement = glob
+
+
+def make_model(name: str = "Building", ground: float = 0.0, doc=None):
+    """The root object (the building) in ``doc`` (default: the active or a new document)."""
+    doc = _doc(doc)
+    with transaction(doc, "Make faceton model"):
+        obj = doc.addObject("Part::FeaturePython", name)
+        FacetonModel(obj)
+        obj.Ground = ground
+    _attach_view(obj)
+    return obj
+
+
+def make_faceton(point, normal, parent=None, name: str = "Faceton", label: Optional[str] = None,
+                 radius: Optional[float] = None, doc=None):
+    """A faceton at ``point`` facing ``normal`` (document coordinates), inside ``parent``."""
+    doc = _doc(doc, parent)
+    placement = placement_for(point, normal)
+    with transaction(doc, "Make faceton"):
+        parent = _default_parent(doc, parent)
+        obj = doc.addObject("Part::FeaturePython", name)
+        Faceton(obj)
+        if label:
+            obj.Label = label
+        if radius is not None:
+            obj.Radius = radius
+        obj.Placement = placement
+        _adopt(parent, obj)
+    _attach_view(obj)
+    return obj
+
+
+def make_group(members: Iterable, kernel=None, parent=None, name: str = "Group",
+               label: Optional[str] = None, doc=None):
+    """A custom group of existing facetons/groups, with ``kernel`` (a member faceton) as handle.
+
+    ``kernel`` defaults to the first faceton among ``members``. The group's Placement is the
+    kernel's pose, so moving or rotating the group moves its members about the kernel, as the
+    paper's users did with the kernel as a handle; members keep their place in the document.
+    """
+    members = list(members)
+    if not members:
+        raise ValueError("make_group: no members given")
+    for m in members:
+        if not (is_faceton(m) or (is_group(m) and not is_model(m))):
+            raise TypeError(f"make_group: {m.Name!r} is neither a faceton nor a group")
+    if kernel is None:
+        kernel = next((m for m in members if is_faceton(m)), None)
+    if kernel is not None and kernel not in members:
+        raise ValueError(f"make_group: kernel {kernel.Name!r} is not one of the members")
+    doc = _doc(doc, members[0])
+    with transaction(doc, "Make faceton group"):
+        if parent is None:
+            parent = parent_of(members[0]) or _default_parent(doc, None)
+        elif not is_group(parent):
+            raise TypeError(f"parent {parent.Name!r} is not a faceton model or group")
+        if any(m == parent for m in members):
+            raise ValueError("make_group: a group cannot contain its parent")
+        obj = doc.addObject("Part::FeaturePython", name)
+        FacetonGroup(obj)
+        if label:
+            obj.Label = label
+        _adopt(parent, obj)
+        if kernel is not None:
+            pose = global_placement(kernel)
+            obj.Placement = (global_placement(parent).inverse().multiply(pose)
+                             if parent is not None else pose)
+        for m in members:
+            _adopt(obj, m)
+        obj.Kernel = kernel
+    _attach_view(obj)
+    return obj

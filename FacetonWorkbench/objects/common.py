@@ -1,0 +1,81 @@
+"""Helpers shared by the proxies: idempotent properties, roles, the tree walk."""
+
+from __future__ import annotations
+
+import FreeCAD
+
+#: proxy Type strings, saved with the proxies (dumps/loads) and used to recognise objects
+FACETON = "Faceton"
+GROUP = "FacetonGroup"
+MODEL = "FacetonModel"
+
+
+def add_property(obj, type_, name, group, doc, default=None, read_only=False, hidden=False):
+    """Add ``name`` to ``obj`` unless it is there (SheetMetal's idiom).
+
+    Called from both ``__init__`` and ``onDocumentRestored``, so files written by an older
+    version gain the properties a newer one introduced, with their defaults.
+    """
+    if name in obj.PropertiesList:
+        return False
+    obj.addProperty(type_, name, group, doc)
+    if default is not None:
+        setattr(obj, name, default)
+    mode = (1 if read_only else 0) | (2 if hidden else 0)
+    if mode:
+        obj.setEditorMode(name, mode)
+    return True
+
+
+def role(obj):
+    """The proxy Type of ``obj`` ("Faceton", "FacetonGroup", "FacetonModel") or None."""
+    proxy = getattr(obj, "Proxy", None)
+    return getattr(proxy, "Type", None)
+
+
+def is_faceton(obj):
+    return role(obj) == FACETON
+
+
+def is_group(obj):
+    """True for groups and for the model (the model is the root group)."""
+    return role(obj) in (GROUP, MODEL)
+
+
+def is_model(obj):
+    return role(obj) == MODEL
+
+
+def parent_of(obj):
+    """The FacetonGroup/FacetonModel whose Group holds ``obj``, or None."""
+    for o in obj.InList:
+        if is_group(o) and obj in o.Group:
+            return o
+    return None
+
+
+def root_model(obj):
+    """The FacetonModel above ``obj`` (``obj`` itself if it is one), or None."""
+    seen = set()
+    while obj is not None and obj.Name not in seen:
+        if is_model(obj):
+            return obj
+        seen.add(obj.Name)
+        obj = parent_of(obj)
+    return None
+
+
+def global_placement(obj) -> "FreeCAD.Placement":
+    """``obj``'s placement in document coordinates (the placements of its groups applied).
+
+    Computed along ``getParentGeoFeatureGroup()`` because FreeCAD's own
+    ``getGlobalPlacement()`` refuses to run while a parent group is recomputing.
+    """
+    pl = FreeCAD.Placement(obj.Placement)
+    parent = obj.getParentGeoFeatureGroup()
+    seen = set()
+    while parent is not None and parent.Name not in seen:
+        seen.add(parent.Name)
+        pl = parent.Placement.multiply(pl)
+        parent = parent.getParentGeoFeatureGroup()
+    return pl

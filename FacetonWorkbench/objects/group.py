@@ -1,0 +1,189 @@
+"""FacetonGroup and FacetonModel: the tree of facetons, and its shells.
+
+Both are ``Part::FeaturePython`` objects with FreeCAD's GeoFeatureGroup extension, like
+``App::Part``: their ``Group`` holds facetons and groups, and a member's placement is relative
+to the group's, so moving a group moves its members. The model is the root (the building);
+groups nest inside it and inside each other.
+
+Recompute (``execute``) hands the subtree to the bounding kernel and stores the result:
+
+- ``Shape``: the Part shell of the mesh (one shell per connected component; a compound when
+  there are several), in the object's own frame, so FreeCAD places it with ``Placement``;
+- ``FaceFacetons``: per face of ``Shape`` (``Face1`` is index 0) the ``Name`` of the
+  faceton that owns it. This is the face -> faceton map; it is a saved property, so it
+  survives save and reopen (:func:`faceton_of_face` resolves it);
+- ``OpenEdges``, ``BoxFaces``, ``Closed``, ``Volume``: diagnostics of the mesh.
+
+FreeCAD's dependency graph does the rest: a moved faceton touches itself, and every group
+above it recomputes. ``execute`` creates no objects and calls no ``recompute``.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import List, Optional
+
+import numpy as np
+
+import FreeCAD
+import Part
+
+from .. import bounding
+from .. import shapes
+from .common import GROUP, MODEL, add_property, global_placement, is_faceton, is_group, root_model
+from .faceton import point_normal
+
+
+@dataclass
+class Node:
+    """The kernel's view of a group: its name, its children (facetons or nodes), its kernel."""
+
+    name: str
+    children: list = field(default_factory=list)
+    kernel: Optional[str] = None
+
+
+def tree_of(obj) -> Node:
+    """The subtree under a group or model, with facetons in document coordinates."""
+    children = []
+    for child in obj.Group:
+        if is_faceton(child):
+            p, n = point_normal(child)
+            children.append(bounding.Faceton(child.Name, p, n))
+        elif is_group(child):
+            children.append(tree_of(child))
+    kernel = obj.Kernel.Name if getattr(obj, "Kernel", None) is not None else None
+    return Node(obj.Name, children, kernel)
+
+
+def flatten(node) -> List["bounding.Faceton"]:
+    out = []
+    for c in node.children:
+        out.extend(flatten(c) if isinstance(c, Node) else [c])
+    return out
+
+
+def bound_tree(node: Node, ground: float) -> "bounding.Mesh":
+    """The one place where the document's tree is handed to the kernel.
+
+    Until the kernel bounds group trees (``bounding.Group``), the tree is flattened and
+    bounded as plain facetons (section 5.1); afterwards this becomes ``bound(tree)``.
+    """
+    return bounding.bound(flatten(node), ground=ground)
+
+
+def _local_mesh(mesh, placement):
+    """``mesh`` with its vertices expressed in the frame of ``placement``."""
+    if placement.isIdentity():
+        return mesh
+    m = placement.inverse().toMatrix()
+    a = np.array([[m.A11, m.A12, m.A13, m.A14], [m.A21, m.A22, m.A23, m.A24],
+                  [m.A31, m.A32, m.A33, m.A34]])
+    v = mesh.vertices @ a[:, :3].T + a[:, 3]
+    return bounding.Mesh(v, mesh.faces, mesh.owners, mesh.box_faces, mesh.edge_sources,
+                         mesh.empty)
+
+
+class FacetonGroup:
+    """Proxy of faceton groups (custom groups; predefined groups add their parameters)."""
+
+    Type = GROUP
+
+    def __init__(self, obj):
+        obj.Proxy = self
+        self.Type = self.__class__.Type
+        obj.addExtension("App::GeoFeatureGroupExtensionPython")
+        self.set_properties(obj)
+
+    def set_properties(self, obj):
+        add_property(obj, "App::PropertyLinkChild", "Kernel", "Group",
+                     "The member faceton that is the group's handle (the paper's kernel)")
+        add_property(obj, "App::PropertyStringList", "FaceFacetons", "Result",
+                     "Per face of Shape (Face1 first): Name of the faceton that owns it",
+                     read_only=True)
+        add_property(obj, "App::PropertyInteger", "OpenEdges", "Result",
+                     "Edges of the mesh used by one face only", read_only=True)
+        add_property(obj, "App::PropertyInteger", "BoxFaces", "Result",
+                     "Faces still reaching the scene box (not bounded yet)", read_only=True)
+        add_property(obj, "App::PropertyBool", "Closed", "Result",
+                     "Every shell of the mesh is closed", read_only=True)
+        add_property(obj, "App::PropertyFloat", "Volume", "Result",
+                     "Total volume of the closed shells, mm^3", read_only=True)
+
+    def onDocumentRestored(self, obj):
+        self.Type = self.__class__.Type
+        self.set_properties(obj)
+
+    def ground(self, obj) -> float:
+        model = root_model(obj)
+        return float(model.Ground) if model is not None else 0.0
+
+    def execute(self, obj):
+        mesh = bound_tree(tree_of(obj), self.ground(obj))
+        self.mesh = mesh  # transient, document coordinates (not saved)
+        built = shapes.mesh_to_shape(_local_mesh(mesh, global_placement(obj)))
+        obj.Shape = built.shape
+        obj.FaceFacetons = built.owners
+        obj.OpenEdges = int(len(mesh.open_edges))
+        obj.BoxFaces = int(len(mesh.box_faces))
+        obj.Closed = bool(mesh.shells) and all(s.closed for s in mesh.shells)
+        obj.Volume = float(sum(s.volume for s in mesh.shells if s.closed))
+
+    def onChanged(self, obj, prop):
+        pass
+
+    def dumps(self):
+        return {"Type": self.Type}
+
+    def loads(self, state):
+        if isinstance(state, dict) and state.get("Type"):
+            self.Type = state["Type"]
+        return None
+
+    __getstate__ = dumps
+
+    def __setstate__(self, state):
+        self.loads(state)
+
+
+class FacetonModel(FacetonGroup):
+    """Proxy of the root object: the building. Its Shape is the model's shell."""
+
+    Type = MODEL
+
+    def set_properties(self, obj):
+        super().set_properties(obj)
+        add_property(obj, "App::PropertyDistance", "Ground", "Model",
+                     "Height of the ground plane (mm); faces are clipped to z >= Ground", 0.0)
+
+    def ground(self, obj) -> float:
+        return float(obj.Ground)
+
+
+def mesh_of(obj) -> "bounding.Mesh":
+    """The mesh of a group or model in document coordinates, as its Shape shows it.
+
+    Uses the mesh of the last recompute when the document has nothing touched; otherwise
+    (or after reopening a file, when the proxies hold no mesh) bounds the tree afresh,
+    without touching the document.
+    """
+    proxy = obj.Proxy
+    mesh = getattr(proxy, "mesh", None)
+    stale = any("Touched" in o.State or "Invalid" in o.State for o in obj.Document.Objects)
+    if mesh is None or stale:
+        mesh = bound_tree(tree_of(obj), proxy.ground(obj))
+    return mesh
+
+
+def faceton_of_face(obj, face):
+    """The faceton object owning ``face`` of ``obj.Shape`` ("Face3", or the index 2)."""
+    if isinstance(face, str):
+        if not face.startswith("Face"):
+            raise ValueError(f"{obj.Name}: {face!r} is not a face name")
+        index = int(face[4:]) - 1
+    else:
+        index = int(face)
+    names = obj.FaceFacetons
+    if not 0 <= index < len(names):
+        raise IndexError(f"{obj.Name}: no face {index + 1} (the shape has {len(names)})")
+    return obj.Document.getObject(names[index])

@@ -36,11 +36,12 @@ class Faceton:
             raise ValueError(f"faceton name must be a non-empty string, got {self.name!r}")
         p = _vec3(self.point, "point", self.name)
         n = _vec3(self.normal, "normal", self.name)
-        length = math.sqrt(n[0] ** 2 + n[1] ** 2 + n[2] ** 2)
-        if not length > 1e-12 * max(1.0, max(abs(c) for c in n)) or length == 0.0:
+        length = math.hypot(*n)  # no overflow or underflow for extreme components
+        if length == 0.0:
             raise ValueError(f"faceton {self.name!r}: normal is zero: {n!r}")
+        unit = (n[0] / length, n[1] / length, n[2] / length)
         object.__setattr__(self, "point", p)
-        object.__setattr__(self, "normal", (n[0] / length, n[1] / length, n[2] / length))
+        object.__setattr__(self, "normal", unit)
 
     @property
     def offset(self) -> float:

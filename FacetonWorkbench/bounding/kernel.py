@@ -29,7 +29,7 @@ Semantics (the paper leaves these open; each is a decision of this implementatio
    owner, and two roof facetons of an L-shaped house close it). Coplanar facetons with
    coincident points (duplicates) do not interact.
 6. **Tolerances** scale with the scene: ``eps = 1e-9 * S`` for side tests and ``merge =
-   1e-6 * S`` for fusing vertices and for "positive length", where S is the diagonal of
+   1e-7 * S`` for fusing vertices and for "positive length", where S is the diagonal of
    the scene box; huge (1e7 mm) and tiny (1 mm) scenes behave alike.
 
 Speed
@@ -87,7 +87,7 @@ class Setup:
         self.box_hi = hi + margin
         self.scale = float(np.linalg.norm(self.box_hi - self.box_lo))
         self.eps = 1e-9 * self.scale
-        self.merge = 1e-6 * self.scale
+        self.merge = 1e-7 * self.scale
         self.quantum = self.eps  # distances are compared in units of this
         self.rank = self._geometric_rank()
 
@@ -435,6 +435,9 @@ def _banded(state: State, stats):
             keep = (dq > lo_q) & (dq <= hi_q) & (dist <= state.r[qi] + state.r[qj] + s.merge)
             qi, qj, dist, dq = qi[keep], qj[keep], dist[keep], dq[keep]
             a, b = np.minimum(qi, qj), np.maximum(qi, qj)
+            # the spatial hash may report a pair twice; keep one
+            _, first = np.unique(a * s.n + b, return_index=True)
+            a, b, dist, dq = a[first], b[first], dist[first], dq[first]
             o = _order(s, a, b, dq)
             stats["bands"] += 1
             _run_pairs(state, a[o], b[o], dist[o], stats)

@@ -19,10 +19,12 @@ def _cells(points: np.ndarray, size: float, origin: np.ndarray) -> np.ndarray:
     return np.floor((points - origin) / size).astype(np.int64)
 
 
-def _keys(cells: np.ndarray, span: np.ndarray) -> np.ndarray:
-    # cells are shifted to be >= 0 (by one cell, so that the -1 neighbour stays >= 0)
-    c = cells + 1
-    return (c[:, 0] * span[1] + c[:, 1]) * span[2] + c[:, 2]
+def _keys(cells: np.ndarray) -> np.ndarray:
+    # spatial hash of the cell (wrapping int64 arithmetic); a collision only adds candidate
+    # pairs, which the exact distance test removes, so any grid resolution works
+    with np.errstate(over="ignore"):
+        return (cells[:, 0] * np.int64(73856093)) ^ (cells[:, 1] * np.int64(19349663)) \
+            ^ (cells[:, 2] * np.int64(83492791))
 
 
 def _expand(lo: np.ndarray, hi: np.ndarray):
@@ -48,17 +50,14 @@ def neighbours(points: np.ndarray, radius: float, query: np.ndarray | None = Non
         return np.zeros(0, np.int64), np.zeros(0, np.int64)
     origin = points.min(axis=0)
     cells = _cells(points, radius, origin)
-    span = cells.max(axis=0) + 3
-    if float(span[0]) * float(span[1]) * float(span[2]) > 2 ** 62:
-        raise ValueError("spatial: grid too fine for the scene (radius %g)" % radius)
-    keys = _keys(cells, span)
+    keys = _keys(cells)
     order = np.argsort(keys, kind="stable")
     skeys = keys[order]
     q = np.arange(n) if query is None else np.asarray(query, dtype=np.int64)
     qcells = cells[q]
     out_q, out_j = [], []
     for off in _OFFSETS:
-        k = _keys(qcells + off, span)
+        k = _keys(qcells + off)
         lo = np.searchsorted(skeys, k, "left")
         hi = np.searchsorted(skeys, k, "right")
         owner, pos = _expand(lo, hi)

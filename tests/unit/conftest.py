@@ -1,0 +1,9 @@
+"""Plain-pytest suites (no FreeCAD): make the repository and the shared scene generators importable."""
+import os
+import sys
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+ROOT = os.path.dirname(os.path.dirname(HERE))
+for p in (ROOT, HERE):
+    if p not in sys.path:
+        sys.path.insert(0, p)

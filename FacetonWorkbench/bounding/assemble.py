@@ -70,12 +70,14 @@ def assemble(setup, polys, labels) -> Mesh:
                 continue
             out_ids.append(ids[k])
             out_labs.append(labs[k])
-        if len(set(out_ids)) < 3:
+        loops = [lp for lp in _split_pinched(out_ids, out_labs)
+                 if _wide(verts, lp[0], setup.N[i], setup.merge)]
+        if not loops:
             empty.append(names[i])
-            continue
-        faces.append(out_ids)
-        flabels.append(out_labs)
-        owners_idx.append(i)
+        for ids_, labs_ in loops:
+            faces.append(ids_)
+            flabels.append(labs_)
+            owners_idx.append(i)
 
     # 3. T-junctions
     _insert_t_vertices(setup, verts, faces, flabels, owners_idx)
@@ -87,6 +89,28 @@ def assemble(setup, polys, labels) -> Mesh:
     sources = [tuple(_source(l, names) for l in labs) for labs in flabels]
     return Mesh(verts, [tuple(f) for f in faces], [names[i] for i in owners_idx],
                 box_faces=box, edge_sources=sources, empty=tuple(sorted(empty)))
+
+
+def _split_pinched(ids, labs):
+    """Split a vertex loop at repeated vertices (a sliver pinched by vertex fusion)."""
+    seen = {}
+    for k, v in enumerate(ids):
+        if v in seen:
+            a = seen[v]
+            inner = (ids[a:k], labs[a:k])
+            outer = (ids[:a] + ids[k:], labs[:a] + labs[k:])
+            return _split_pinched(*inner) + _split_pinched(*outer)
+        seen[v] = k
+    return [(ids, labs)] if len(ids) >= 3 else []
+
+
+def _wide(verts, ids, normal, merge):
+    """True unless the loop is thinner than the merge tolerance (area <= merge * perimeter)."""
+    pts = verts[ids]
+    nxt = np.roll(pts, -1, axis=0)
+    area = 0.5 * abs(float(np.cross(pts, nxt).sum(axis=0) @ normal))
+    perimeter = float(np.linalg.norm(nxt - pts, axis=1).sum())
+    return area > merge * perimeter
 
 
 def _insert_t_vertices(setup, verts, faces, flabels, owners_idx):
@@ -127,6 +151,9 @@ def _insert_t_vertices(setup, verts, faces, flabels, owners_idx):
         hit = (dist <= tol) & (t * edge_len > tol) & ((1.0 - t) * edge_len > tol)
         if not hit.any():
             continue
+        # a vertex goes into one edge only: the nearest (it can be near two edges at a corner)
+        best = np.argmin(np.where(hit, dist, np.inf), axis=1)
+        hit &= np.arange(m)[None, :] == best[:, None]
         new_ids, new_labs = [], []
         for k in range(m):
             new_ids.append(f[k])

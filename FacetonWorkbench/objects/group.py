@@ -20,6 +20,7 @@ above it recomputes. ``execute`` creates no objects and calls no ``recompute``.
 
 from __future__ import annotations
 
+import time
 from dataclasses import dataclass, field
 from typing import List, Optional
 
@@ -119,9 +120,14 @@ class FacetonGroup:
         return float(model.Ground) if model is not None else 0.0
 
     def execute(self, obj):
+        t0 = time.perf_counter()
         mesh = bound_tree(tree_of(obj), self.ground(obj))
-        self.mesh = mesh  # transient, document coordinates (not saved)
+        t1 = time.perf_counter()
         built = shapes.mesh_to_shape(_local_mesh(mesh, global_placement(obj)))
+        t2 = time.perf_counter()
+        # transient (not saved): the mesh in document coordinates and the last timings
+        self.mesh = mesh
+        self.timings_ms = {"kernel": 1000 * (t1 - t0), "shapes": 1000 * (t2 - t1)}
         obj.Shape = built.shape
         obj.FaceFacetons = built.owners
         obj.OpenEdges = int(len(mesh.open_edges))

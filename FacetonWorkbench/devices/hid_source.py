@@ -408,6 +408,10 @@ def diagnose_open_failure(path: str, model: str = "SpaceMouse") -> Exception:
 
 # --- recorded reports ----------------------------------------------------------------------
 
+class EndOfRecording(OSError):
+    """A recorded report stream has no more reports (and is not held open)."""
+
+
 class RecordedHidDevice:
     """A recorded report stream with the read API of a cython-hidapi ``device``.
 
@@ -415,8 +419,9 @@ class RecordedHidDevice:
     since the start of the recording, e.g. ``0.016 01 5e 01 00 00 00 00``; ``#`` starts a
     comment. ``read(max_length, timeout_ms)`` returns the next report as a list of ints when
     its time has come, waiting at most ``timeout_ms``, or ``[]`` on timeout, like hidapi. At
-    the end it raises ``OSError`` like an unplugged device, unless ``hold`` is set, in which
-    case it stays silent like a device at rest.
+    the end it raises ``EndOfRecording`` (an ``OSError``, what an unplugged device raises) and
+    the source finishes, unless ``hold`` is set, in which case it stays silent like a device
+    at rest.
     """
 
     def __init__(self, path: str, speed: float = 1.0, hold: bool = True):
@@ -436,7 +441,7 @@ class RecordedHidDevice:
             self._t0 = now
         if self._i >= len(self.reports):
             if not self.hold:
-                raise OSError(f"read error: end of recording {self.path}")
+                raise EndOfRecording(f"end of recording {self.path}")
             time.sleep(timeout_ms / 1000.0)
             return []
         t, data = self.reports[self._i]
@@ -456,6 +461,32 @@ class RecordedHidDevice:
 
     def close(self) -> None:
         self.closed = True
+
+
+class RecordingHidDevice:
+    """Wraps an open hidapi device and appends every report it reads to a ``.hidlog`` file,
+    so a session with real hardware can be replayed later through ``RecordedHidDevice``."""
+
+    def __init__(self, device, path: str):
+        self.device = device
+        self.path = path
+        self._f = open(path, "w", encoding="ascii")
+        self._t0 = None
+
+    def read(self, max_length: int, timeout_ms: int = 0):
+        data = self.device.read(max_length, timeout_ms)
+        if data:
+            now = time.monotonic()
+            if self._t0 is None:
+                self._t0 = now
+            self._f.write(f"{now - self._t0:.4f} {' '.join(f'{b:02x}' for b in data)}\n")
+        return data
+
+    def close(self) -> None:
+        try:
+            self._f.close()
+        finally:
+            self.device.close()
 
 
 def load_hidlog(path: str) -> list:
@@ -497,15 +528,18 @@ class SpaceMouseSource(Source):
 
     ``device`` may be given (an object with cython-hidapi's ``read``/``close``, such as
     ``RecordedHidDevice``); otherwise the first 6-DoF device that ``backend`` enumerates is
-    opened (``path`` picks one by its hidraw node or libusb path). The pose starts at the
+    opened (``path`` picks one by its hidraw node or libusb path; ``record`` names a
+    ``.hidlog`` file that receives every report read). The pose starts at the
     origin with identity rotation; ``integrator.reset()`` moves it.
     """
 
     kind = "spacemouse"
 
     def __init__(self, settings: Optional[SpaceMouseSettings] = None, backend: str = "auto",
-                 path: Optional[str] = None, device=None, name: str = ""):
+                 path: Optional[str] = None, device=None, record: Optional[str] = None,
+                 name: str = ""):
         super().__init__(name or "spacemouse")
+        self.record = record
         self.settings = settings or SpaceMouseSettings()
         self.integrator = SpaceMouseIntegrator(self.settings)
         self.backend_name = backend
@@ -539,12 +573,20 @@ class SpaceMouseSource(Source):
             raise diagnose_open_failure(path.decode(errors="replace"), d["model"]) from None
         self._set_device(f"{d['model']} ({d['vendor_id']:04x}:{d['product_id']:04x}) at "
                          f"{path.decode(errors='replace')} via {backend.__name__}")
-        return dev
+        return RecordingHidDevice(dev, self.record) if self.record else dev
 
     def _disconnect(self, dev) -> None:
-        self.integrator.stop(time.monotonic())
+        self._halt()
         if dev is not self._given:
             dev.close()
+
+    def _halt(self) -> None:
+        """The device is gone: integrate up to now, hold still, publish where it stopped."""
+        integ = self.integrator
+        if integ.moving:
+            now = time.monotonic()
+            integ.stop(now)
+            self._publish(integ.pose(now, self.name))
 
     def _read_loop(self, dev) -> None:
         integ = self.integrator
@@ -555,6 +597,9 @@ class SpaceMouseSource(Source):
             timeout = tick_ms if integ.moving else self.read_timeout_idle_ms
             try:
                 data = dev.read(64, timeout)
+            except EndOfRecording:
+                self._halt()
+                return
             except (OSError, IOError, ValueError) as e:
                 raise DeviceDisconnected(f"SpaceMouse lost ({e}); reconnecting when it comes "
                                          "back") from None

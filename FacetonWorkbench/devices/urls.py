@@ -13,7 +13,7 @@ scheme             target                                       options
 ``spacemouse:``    empty, or a hidraw node / libusb path        backend, speed, turn,
                                                                 sensitivity, deadzone,
                                                                 dominant, invert, disable,
-                                                                tick, replay, hold
+                                                                tick, replay, hold, record
 ``replay:``        a session file (``.jsonl``)                   speed, loop
 =================  ===========================================  ==========================
 
@@ -165,7 +165,7 @@ def open_source(url: str):
     if scheme == "spacemouse":
         from .hid_source import RecordedHidDevice, SpaceMouseSettings, SpaceMouseSource
         o = _Opts(url, query, {"backend", "speed", "turn", "sensitivity", "deadzone", "dominant",
-                               "invert", "disable", "tick", "replay", "hold"})
+                               "invert", "disable", "tick", "replay", "hold", "record"})
         d = SpaceMouseSettings()
         settings = SpaceMouseSettings(
             speed=o.float("speed", d.speed), turn=o.float("turn", d.turn),
@@ -176,7 +176,7 @@ def open_source(url: str):
         replay = o.str("replay")
         device = RecordedHidDevice(replay, hold=o.bool("hold", True)) if replay else None
         return SpaceMouseSource(settings, backend=o.str("backend", "auto"),
-                                path=target or None, device=device)
+                                path=target or None, device=device, record=o.str("record"))
     if scheme == "replay":
         from .replay import ReplaySource
         o = _Opts(url, query, {"speed", "loop"})

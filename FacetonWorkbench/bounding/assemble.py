@@ -43,7 +43,7 @@ def assemble(setup, polys, labels) -> Mesh:
     for i in order:
         poly = polys[i]
         nx, ny, nz = setup.N[i]
-        if len(poly) < 3 or P.area(poly, nx, ny, nz) <= setup.merge ** 2:
+        if len(poly) < 3 or abs(P.area(poly, nx, ny, nz)) <= setup.merge * _perimeter(poly):
             empty.append(names[i])
             continue
         faces_src.append(i)
@@ -70,8 +70,11 @@ def assemble(setup, polys, labels) -> Mesh:
                 continue
             out_ids.append(ids[k])
             out_labs.append(labs[k])
-        loops = [lp for lp in _split_pinched(out_ids, out_labs)
-                 if _wide(verts, lp[0], setup.N[i], setup.merge)]
+        if len(out_ids) == m and len(set(out_ids)) == m:
+            loops = [(out_ids, out_labs)]  # untouched by fusion: width checked above
+        else:
+            loops = [lp for lp in _split_pinched(out_ids, out_labs)
+                     if _wide(verts, lp[0], setup.N[i], setup.merge)]
         if not loops:
             empty.append(names[i])
         for ids_, labs_ in loops:
@@ -102,6 +105,12 @@ def _split_pinched(ids, labs):
             return _split_pinched(*inner) + _split_pinched(*outer)
         seen[v] = k
     return [(ids, labs)] if len(ids) >= 3 else []
+
+
+def _perimeter(poly):
+    m = len(poly)
+    return sum(((poly[k][0] - poly[k + 1 - m][0]) ** 2 + (poly[k][1] - poly[k + 1 - m][1]) ** 2
+                + (poly[k][2] - poly[k + 1 - m][2]) ** 2) ** 0.5 for k in range(m))
 
 
 def _wide(verts, ids, normal, merge):
@@ -172,55 +181,62 @@ def _orient(verts, faces, flabels):
     for fi, f in enumerate(faces):
         m = len(f)
         for k in range(m):
-            a, b = f[k], f[(k + 1) % m]
+            a, b = f[k], f[k + 1 - m]
             key = (a, b) if a < b else (b, a)
-            edge_faces.setdefault(key, []).append((fi, a < b))
-    flip = [None] * len(faces)
-    for seed in range(len(faces)):
+            users = edge_faces.get(key)
+            if users is None:
+                edge_faces[key] = [(fi, a < b)]
+            else:
+                users.append((fi, a < b))
+    nf = len(faces)
+    flip = [None] * nf
+    comp_of = [0] * nf
+    closed = []
+    for seed in range(nf):
         if flip[seed] is not None:
             continue
+        cid = len(closed)
         flip[seed] = False
-        comp = [seed]
+        comp_of[seed] = cid
         queue = deque([seed])
-        closed = True
+        is_closed = True
         while queue:
             fi = queue.popleft()
             f = faces[fi]
             m = len(f)
+            mine_flip = flip[fi]
             for k in range(m):
-                a, b = f[k], f[(k + 1) % m]
-                key = (a, b) if a < b else (b, a)
-                users = edge_faces[key]
+                a, b = f[k], f[k + 1 - m]
+                users = edge_faces[(a, b) if a < b else (b, a)]
                 if len(users) != 2:
-                    closed = False
+                    is_closed = False
                     continue
-                (g, gdir), = [u for u in users if u[0] != fi] or [(fi, a < b)]
+                g, gdir = users[1] if users[0][0] == fi else users[0]
                 if g == fi:
-                    closed = False
+                    is_closed = False
                     continue
-                mine = (a < b) ^ flip[fi]
-                want = not mine
                 if flip[g] is None:
-                    flip[g] = gdir ^ want
-                    comp.append(g)
+                    # g must run the edge the other way: gdir ^ flip[g] == not (a<b ^ flip[fi])
+                    flip[g] = gdir ^ (not ((a < b) ^ mine_flip))
+                    comp_of[g] = cid
                     queue.append(g)
-        if closed and _volume(verts, faces, comp, flip) < 0:
-            for fi in comp:
-                flip[fi] = not flip[fi]
+        closed.append(is_closed)
+    # signed volume per component, all faces at once (fan triangles about vertex 0)
+    tri_face = [fi for fi, f in enumerate(faces) for _ in range(len(f) - 2)]
+    t0 = [f[0] for f in faces for _ in range(len(f) - 2)]
+    t1 = [f[k] for f in faces for k in range(1, len(f) - 1)]
+    t2 = [f[k + 1] for f in faces for k in range(1, len(f) - 1)]
+    vol = np.einsum("ij,ij->i", verts[t0], np.cross(verts[t1], verts[t2]))
+    sign = np.where(np.array(flip, dtype=bool), -1.0, 1.0)[tri_face]
+    comp = np.array(comp_of, dtype=np.int64)[tri_face]
+    per_comp = np.bincount(comp, weights=vol * sign, minlength=len(closed))
+    for fi in range(nf):
+        c = comp_of[fi]
+        if closed[c] and per_comp[c] < 0:
+            flip[fi] = not flip[fi]
     for fi, fl in enumerate(flip):
         if fl:
             faces[fi] = faces[fi][::-1]
-            labs = flabels[fi]
+            labs = flabels[fi][::-1]
             # edge k of the reversed face is the old edge m-2-k (labels shift by one)
-            flabels[fi] = labs[::-1][1:] + labs[::-1][:1]
-
-
-def _volume(verts, faces, comp, flip):
-    total = 0.0
-    for fi in comp:
-        f = faces[fi][::-1] if flip[fi] else faces[fi]
-        pts = verts[f]
-        p0 = pts[0]
-        cr = np.cross(pts[1:-1] - p0, pts[2:] - p0)
-        total += float((cr @ p0).sum())
-    return total
+            flabels[fi] = labs[1:] + labs[:1]

@@ -130,7 +130,11 @@ def _clip_all(V, cnt, lab, n, d, new_label, eps):
     idx = np.arange(cap)[None, :]
     valid = idx < cnt[:, None]
     nxt = np.where(idx + 1 < cnt[:, None], idx + 1, 0)
-    s = V @ n - d
+    if np.ndim(n) == 2:
+        s = np.einsum("kvc,kc->kv", V, n) - np.asarray(d)[:, None]
+        new_label = np.asarray(new_label)[:, None]
+    else:
+        s = V @ n - d
     s = np.where(valid, s, 0.0)
     sb = np.take_along_axis(s, nxt, axis=1)
     inside = valid & (s >= -eps)
@@ -192,38 +196,63 @@ def initial_polygons(setup: Setup):
 
 # -- the loop -------------------------------------------------------------------------------
 class State:
-    """The polygons as they are cut, mirrored into padded arrays for block screening."""
+    """The polygons being cut, as padded arrays: vertices ``V`` (n, cap, 3), vertex counts
+    ``cnt``, edge labels ``L`` (n, cap) and reach radii ``r`` (largest distance from the
+    faceton's point to its polygon). Batched steps work on the arrays directly; the scalar
+    path (:meth:`process`) converts one row to Python lists and back.
+    """
 
     def __init__(self, setup: Setup, polys, labels):
         self.s = setup
-        self.polys = polys
-        self.labels = labels
-        cap = max(8, max((len(p) for p in polys), default=0) + 2)
-        self.V = np.zeros((setup.n, cap, 3))
-        self.cnt = np.zeros(setup.n, dtype=np.int64)
-        self.r = np.zeros(setup.n)
+        n = setup.n
+        cap = max(8, max((len(p) for p in polys), default=0) + 4)
+        self.V = np.zeros((n, cap, 3))
+        self.L = np.zeros((n, cap), dtype=np.int64)
+        self.cnt = np.zeros(n, dtype=np.int64)
+        self.r = np.zeros(n)
         self.pts = [tuple(p) for p in setup.P.tolist()]
         self.nrm = [tuple(v) for v in setup.N.tolist()]
         self.off = setup.D.tolist()
-        for i in range(setup.n):
-            self._sync(i)
+        for i in range(n):
+            self._store(i, polys[i], labels[i])
 
-    def _sync(self, i):
-        poly = self.polys[i]
+    # -- rows <-> lists
+    def poly(self, i):
+        m = int(self.cnt[i])
+        return [tuple(v) for v in self.V[i, :m].tolist()], self.L[i, :m].tolist()
+
+    @property
+    def polys(self):
+        return [self.poly(i)[0] for i in range(self.s.n)]
+
+    @property
+    def labels(self):
+        return [self.poly(i)[1] for i in range(self.s.n)]
+
+    def _grow(self, width):
+        if width > self.V.shape[1]:
+            cap = max(width, 2 * self.V.shape[1])
+            V = np.zeros((self.s.n, cap, 3))
+            L = np.zeros((self.s.n, cap), dtype=np.int64)
+            V[:, : self.V.shape[1]] = self.V
+            L[:, : self.L.shape[1]] = self.L
+            self.V, self.L = V, L
+
+    def _store(self, i, poly, labs):
         m = len(poly)
-        if m > self.V.shape[1]:
-            grown = np.zeros((self.V.shape[0], 2 * m, 3))
-            grown[:, : self.V.shape[1]] = self.V
-            self.V = grown
-        if m:
-            self.V[i, :m] = poly
+        if m < 3:
+            self.cnt[i] = 0
+            self.r[i] = 0.0
+            return
+        self._grow(m)
+        self.V[i, :m] = poly
+        self.L[i, :m] = labs
         self.cnt[i] = m
-        self.r[i] = P.radius(poly, self.pts[i]) if m else 0.0
+        self.r[i] = P.radius(poly, self.pts[i])
 
-    # exact scalar test + cut for one pair; returns True when a polygon changed
+    # -- scalar path: exact test and cut for one pair; True when a polygon changed
     def process(self, i, j) -> bool:
-        pi, pj = self.polys[i], self.polys[j]
-        if not pi or not pj:
+        if not self.cnt[i] or not self.cnt[j]:
             return False
         s = self.s
         ni, nj = self.nrm[i], self.nrm[j]
@@ -231,23 +260,24 @@ class State:
         uy = ni[2] * nj[0] - ni[0] * nj[2]
         uz = ni[0] * nj[1] - ni[1] * nj[0]
         ln = math.sqrt(ux * ux + uy * uy + uz * uz)
-        if ln < 1e-12:
+        if ln < PARALLEL:
             return self._coplanar(i, j)
         ux, uy, uz = ux / ln, uy / ln, uz / ln
+        pi, li = self.poly(i)
         si = P.signed(pi, nj[0], nj[1], nj[2], self.off[j])
         ci = P.chord(pi, si, ux, uy, uz, s.eps)
         if ci is None:
             return False
+        pj, lj = self.poly(j)
         sj = P.signed(pj, ni[0], ni[1], ni[2], self.off[i])
         cj = P.chord(pj, sj, ux, uy, uz, s.eps)
         if cj is None or min(ci[1], cj[1]) - max(ci[0], cj[0]) <= s.merge:
             return False
-        changed = False
-        changed |= self._cut(i, si, j)
-        changed |= self._cut(j, sj, i)
-        return changed
+        a = self._cut(i, pi, li, si, j)
+        b = self._cut(j, pj, lj, sj, i)
+        return a or b
 
-    def _cut(self, i, s_i, j) -> bool:
+    def _cut(self, i, poly, labs, s_i, j) -> bool:
         """Clip polygon i by plane j, keeping the side of i's point."""
         p = self.pts[i]
         nj = self.nrm[j]
@@ -258,11 +288,8 @@ class State:
             s_i = [-x for x in s_i]
         if min(s_i) >= -self.s.eps:
             return False  # already on its side
-        poly, labs = P.clip(self.polys[i], self.labels[i], s_i, j, self.s.eps, self.s.merge)
-        if len(poly) < 3:
-            poly, labs = [], []
-        self.polys[i], self.labels[i] = poly, labs
-        self._sync(i)
+        poly, labs = P.clip(poly, labs, s_i, j, self.s.eps, self.s.merge)
+        self._store(i, poly, labs)
         return True
 
     def _coplanar(self, i, j) -> bool:
@@ -280,27 +307,89 @@ class State:
         ln = math.sqrt(wx * wx + wy * wy + wz * wz)
         if ln <= s.merge:
             return False  # coincident points: duplicates do not interact
-        if not self._overlap(i, j, dot):
-            return False
+        polys = {i: self.poly(i), j: self.poly(j)}
+        other = polys[j][0] if dot > 0 else polys[j][0][::-1]
+        if P.overlap_area(polys[i][0], other, ni, s.eps, s.merge) <= s.merge ** 2:
+            return False  # the polygons must share positive area
         wx, wy, wz = wx / ln, wy / ln, wz / ln
         mid = 0.5 * ((pi[0] + pj[0]) * wx + (pi[1] + pj[1]) * wy + (pi[2] + pj[2]) * wz)
         changed = False
-        for a, sign in ((i, -1.0), (j, 1.0)):
-            poly = self.polys[a]
+        for a, sign, partner in ((i, -1.0, j), (j, 1.0, i)):
+            poly, labs = polys[a]
             sa = P.signed(poly, wx, wy, wz, mid, sign)
             if min(sa) < -s.eps:
-                newp, labs = P.clip(poly, self.labels[a], sa, j if a == i else i, s.eps, s.merge)
-                if len(newp) < 3:
-                    newp, labs = [], []
-                self.polys[a], self.labels[a] = newp, labs
-                self._sync(a)
+                self._store(a, *P.clip(poly, labs, sa, partner, s.eps, s.merge))
                 changed = True
         return changed
 
-    def _overlap(self, i, j, dot) -> bool:
-        ni = self.nrm[i]
-        pj = self.polys[j] if dot > 0 else self.polys[j][::-1]
-        return P.overlap_area(self.polys[i], pj, ni, self.s.eps, self.s.merge) > self.s.merge ** 2
+    # -- batched path: pairs with pairwise distinct facetons, processed at once
+    def process_batch(self, a, b) -> int:
+        """Exact test and cut for pairs (a[k], b[k]) that share no faceton. Returns cuts."""
+        s = self.s
+        live = (self.cnt[a] > 0) & (self.cnt[b] > 0)
+        Na, Nb = s.N[a], s.N[b]
+        u = np.cross(Na, Nb)
+        ln = np.linalg.norm(u, axis=1)
+        par = live & (ln < PARALLEL)
+        cuts = 0
+        for k in np.nonzero(par)[0].tolist():  # coplanar candidates: scalar
+            cuts += self.process(int(a[k]), int(b[k]))
+        ex = np.nonzero(live & ~par)[0]
+        if len(ex) == 0:
+            return cuts
+        a, b, Na, Nb = a[ex], b[ex], Na[ex], Nb[ex]
+        u = u[ex] / ln[ex, None]
+        lo_a, hi_a = _chords(self, a, Nb, s.D[b], u)
+        lo_b, hi_b = _chords(self, b, Na, s.D[a], u)
+        fire = (np.minimum(hi_a, hi_b) - np.maximum(lo_a, lo_b)) > s.merge
+        if not fire.any():
+            return cuts
+        a, b, Na, Nb = a[fire], b[fire], Na[fire], Nb[fire]
+        rows = np.concatenate([a, b])
+        by = np.concatenate([b, a])
+        n_by = np.concatenate([Nb, Na])
+        d_by = s.D[by]
+        side = np.einsum("ij,ij->i", s.P[rows], n_by) - d_by
+        sgn = np.where(side > s.eps, 1.0, np.where(side < -s.eps, -1.0, 0.0))
+        keep = sgn != 0
+        rows, by, n_by, d_by, sgn = rows[keep], by[keep], n_by[keep], d_by[keep], sgn[keep]
+        if len(rows) == 0:
+            return cuts
+        self._clip_rows(rows, n_by * sgn[:, None], d_by * sgn, by)
+        return cuts + int(fire.sum())
+
+    def _clip_rows(self, rows, n, d, new_label):
+        s = self.s
+        cap = int(self.cnt[rows].max())
+        V, cnt, L = _clip_all(self.V[rows, :cap], self.cnt[rows], self.L[rows, :cap], n, d,
+                              new_label, s.eps)
+        # fuse consecutive vertices closer than the merge tolerance: rare, done per row
+        width = V.shape[1]
+        idx = np.arange(width)[None, :]
+        nxt = np.where(idx + 1 < cnt[:, None], idx + 1, 0)
+        gap = np.linalg.norm(np.take_along_axis(V, nxt[:, :, None], axis=1) - V, axis=2)
+        close = ((gap <= s.merge) & (idx < cnt[:, None])).any(axis=1)
+        self._grow(width)
+        self.V[rows, :width] = V
+        self.L[rows, :width] = L
+        self.cnt[rows] = np.where(cnt >= 3, cnt, 0)
+        for k in np.nonzero(close)[0].tolist():
+            i = int(rows[k])
+            m = int(cnt[k])
+            poly, labs = P.dedupe([tuple(v) for v in V[k, :m].tolist()], L[k, :m].tolist(),
+                                  s.merge)
+            self._store(i, poly, labs)
+        ok = np.nonzero(~close)[0]
+        if len(ok):
+            rr = rows[ok]
+            c = cnt[ok]
+            dv = V[ok] - s.P[rr][:, None, :]
+            dist = np.einsum("kvc,kvc->kv", dv, dv)
+            dist = np.where(np.arange(width)[None, :] < c[:, None], dist, 0.0)
+            self.r[rr] = np.where(c >= 3, np.sqrt(dist.max(axis=1)), 0.0)
+
+
+PARALLEL = 1e-12  # |n_a x n_b| below this: the planes are parallel
 
 
 def _screen(state: State, ii: np.ndarray, jj: np.ndarray, dist: np.ndarray) -> np.ndarray:
@@ -323,7 +412,7 @@ def _screen(state: State, ii: np.ndarray, jj: np.ndarray, dist: np.ndarray) -> n
             (np.abs(np.einsum("ij,ij->i", pb, Na) - s.D[a]) <= r[b] + s.merge)
     u = np.cross(Na, Nb)
     ln = np.linalg.norm(u, axis=1)
-    parallel = ln < 1e-12
+    parallel = ln < PARALLEL
     # parallel pairs can only interact when coplanar: settled by the scalar path
     exact = close & ~parallel
     res = close & parallel
@@ -341,7 +430,7 @@ def _chords(state: State, rows, n, d, u):
     """Vectorised :func:`polygon.chord` for polygons ``rows`` against planes (n, d)."""
     eps = state.s.eps
     cnt = state.cnt[rows]
-    cap = int(cnt.max())
+    cap = max(int(cnt.max()), 1)
     V = state.V[rows, :cap]
     idx = np.arange(cap)[None, :]
     valid = idx < cnt[:, None]
@@ -366,34 +455,59 @@ def _order(setup: Setup, ii, jj, dq):
     return np.lexsort((gmax, gmin, dq))
 
 
+SCALAR_BELOW = 12  # fewer independent pairs than this: the scalar path is faster
+
+
 def _run_pairs(state: State, ii, jj, dist, stats):
-    """Process the given pairs (already in order) in screened blocks."""
+    """Process the given pairs (already in order) in screened chunks.
+
+    Each chunk is screened against the polygons as they stand; the pairs that pass are
+    processed in *rounds*: a pair is ready when neither of its facetons occurs in an
+    earlier pending pair, so the ready pairs of a round touch pairwise distinct polygons
+    and are tested and cut together, exactly as the sequential loop would.
+    """
     total = len(ii)
     start = 0
-    block = 64
+    chunk = 256
     while start < total:
-        stop = min(total, start + block)
-        bi, bj, bd = ii[start:stop], jj[start:stop], dist[start:stop]
-        passed = _screen(state, bi, bj, bd)
-        cand = np.nonzero(passed)[0]
+        stop = min(total, start + chunk)
+        passed = _screen(state, ii[start:stop], jj[start:stop], dist[start:stop])
+        cand = np.nonzero(passed)[0] + start
         stats["screened"] += stop - start
         stats["candidates"] += len(cand)
-        dirty = set()
-        fired = 0
-        for k in cand.tolist():
-            i, j = int(bi[k]), int(bj[k])
-            if i in dirty or j in dirty:
-                if not _screen(state, bi[k:k + 1], bj[k:k + 1], bd[k:k + 1])[0]:
-                    continue
-            if state.process(i, j):
-                dirty.add(i)
-                dirty.add(j)
-                fired += 1
-        stats["cuts"] += fired
-        # grow blocks while few pairs survive screening (stale screens cost scalar re-tests)
-        if len(cand) * 4 < stop - start:
-            block = min(8192, block * 2)
+        a, b = ii[cand], jj[cand]
+        while len(a):
+            if len(a) < SCALAR_BELOW:
+                for i, j in zip(a.tolist(), b.tolist()):
+                    stats["cuts"] += state.process(i, j)
+                break
+            ready = _ready(a, b, state.s.n)
+            k = int(ready.sum())
+            if k < SCALAR_BELOW:
+                # few independent pairs: run the scalar loop up to the next batchable spot
+                first = np.nonzero(ready)[0]
+                upto = int(first[min(len(first) - 1, SCALAR_BELOW - 1)]) + 1
+                for i, j in zip(a[:upto].tolist(), b[:upto].tolist()):
+                    stats["cuts"] += state.process(i, j)
+                a, b = a[upto:], b[upto:]
+                continue
+            stats["rounds"] += 1
+            stats["cuts"] += state.process_batch(a[ready], b[ready])
+            a, b = a[~ready], b[~ready]
         start = stop
+        # grow chunks while few pairs survive screening
+        if len(cand) * 4 < stop - start + chunk:
+            chunk = min(16384, chunk * 2)
+
+
+def _ready(a, b, n):
+    """Pairs whose facetons occur in no earlier pair of the list."""
+    m = len(a)
+    first = np.full(n, m, dtype=np.int64)
+    pos = np.arange(m)
+    np.minimum.at(first, a, pos)
+    np.minimum.at(first, b, pos)
+    return (first[a] == pos) & (first[b] == pos)
 
 
 def _all_pairs(setup: Setup):
@@ -457,7 +571,7 @@ def bound_plain(facetons: Sequence[Faceton], ground: float = 0.0, margin: float 
     setup = Setup(facetons, ground, margin)
     polys, labels = initial_polygons(setup)
     state = State(setup, polys, labels)
-    st = {"screened": 0, "candidates": 0, "cuts": 0, "bands": 0}
+    st = {"screened": 0, "candidates": 0, "cuts": 0, "bands": 0, "rounds": 0}
     if setup.n <= ALL_PAIRS_MAX:
         ii, jj, dist = _all_pairs(setup)
         _run_pairs(state, ii, jj, dist, st)

@@ -34,10 +34,12 @@ def check_mesh(mesh, facetons, ground=0.0, closed=None, tol_rel=1e-6):
         assert off.max() <= tol, f"face {fi} ({owner}): vertex {off.max():.3g} off its plane"
         # convexity and winding about the face's own normal
         fn = mesh.face_normal(fi)
-        assert abs(abs(float(fn @ n)) - 1) < 1e-6, f"face {fi} ({owner}) not parallel to its plane"
         E = np.roll(P, -1, axis=0) - P
-        turns = np.cross(E, np.roll(E, -1, axis=0)) @ fn
         lens = np.linalg.norm(E, axis=1)
+        if mesh.face_area(fi) > 100 * tol * lens.sum():  # a sliver's normal is ill-defined
+            assert abs(abs(float(fn @ n)) - 1) < 1e-6, f"face {fi} ({owner}) not parallel to its plane"
+        fn = n if float(fn @ n) >= 0 else -n
+        turns = np.cross(E, np.roll(E, -1, axis=0)) @ fn
         assert (turns >= -tol * (lens + np.roll(lens, -1))).all(), f"face {fi} ({owner}) not convex"
         if f.point[2] > ground + tol:
             # point inside (or on the boundary of) the convex face

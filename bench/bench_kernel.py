@@ -1,0 +1,114 @@
+#!/usr/bin/python3
+"""Benchmark of the bounding kernel, with baselines side by side.
+
+(a) convex tangent-plane polytopes, N = 10 ... 1000: the kernel against scipy's Qhull
+    (HalfspaceIntersection + ConvexHull, the convex special case done in C), and against
+    a naive port of section 5.1 (every pair in order, exact test and cut in Python);
+(b) a generated block of rooms (walls, floors, roofs), same N, against the naive port;
+(c) a city block of 10,000 facetons in a child process: time and peak memory.
+
+Run: /usr/bin/python3 bench/bench_kernel.py [--quick]
+"""
+
+import os
+import resource
+import subprocess
+import sys
+import time
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+ROOT = os.path.dirname(HERE)
+sys.path[:0] = [ROOT, os.path.join(ROOT, "tests", "unit")]
+
+import numpy as np  # noqa: E402
+
+from FacetonWorkbench.bounding import bound  # noqa: E402
+from FacetonWorkbench.bounding import kernel  # noqa: E402
+from scenes import room_block, tangent_polytope  # noqa: E402
+
+
+def best_of(fn, repeat):
+    best = float("inf")
+    for _ in range(repeat):
+        t = time.perf_counter()
+        fn()
+        best = min(best, time.perf_counter() - t)
+    return best
+
+
+def naive(facetons):
+    """Section 5.1 ported directly: sort all pairs, test and cut each one in order."""
+    setup = kernel.Setup(kernel.validate(facetons), 0.0, None)
+    state = kernel.State(setup, *kernel.initial_polygons(setup))
+    ii, jj, _ = kernel._all_pairs(setup)
+    for i, j in zip(ii.tolist(), jj.tolist()):
+        state.process(i, j)
+    return state
+
+
+def qhull(facetons, centre):
+    from scipy.spatial import ConvexHull, HalfspaceIntersection
+    H = np.array([[*f.normal, -np.dot(f.normal, f.point)] for f in facetons])
+    hs = HalfspaceIntersection(H, centre)
+    return ConvexHull(hs.intersections)
+
+
+def rooms(n):
+    count = max(1, round(n / 6))
+    nx = max(1, int(round(count ** (1 / 3) * 1.5)))
+    floors = max(1, int(round(count ** (1 / 3) / 1.5)))
+    ny = max(1, -(-count // (nx * floors)))
+    return room_block(nx, ny, floors)
+
+
+def city_child():
+    facetons = room_block(20, 21, 4)  # 1680 rooms, 10080 facetons
+    before = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
+    t = time.perf_counter()
+    st = {}
+    mesh = bound(facetons, stats=st)
+    dt = time.perf_counter() - t
+    peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
+    closed = sum(1 for s in mesh.shells if s.closed)
+    print(f"{len(facetons)} {dt * 1e3:.0f} {peak / 1024:.0f} {(peak - before) / 1024:.0f} "
+          f"{closed} {len(mesh.shells)} {st['cuts']} {st['screened']}")
+
+
+def main():
+    quick = "--quick" in sys.argv
+    sizes = [10, 30, 100, 300] if quick else [10, 30, 100, 300, 1000]
+    bound(tangent_polytope(20)[0])  # warm up imports and caches
+    print("(a) convex tangent-plane polytopes")
+    print(f"{'N':>6} {'kernel ms':>10} {'qhull ms':>9} {'kernel/qhull':>12} {'naive ms':>9} {'naive/kernel':>12}")
+    for n in sizes:
+        fs, centre = tangent_polytope(n, seed=1)
+        rep = 20 if n <= 100 else 5
+        tk = best_of(lambda: bound(fs), rep)
+        tq = best_of(lambda: qhull(fs, centre), rep)
+        tn = best_of(lambda: naive(fs), 1 if n >= 300 else 3) if n <= 1000 else float("nan")
+        print(f"{n:>6} {tk * 1e3:>10.2f} {tq * 1e3:>9.2f} {tk / tq:>11.1f}x {tn * 1e3:>9.1f} {tn / tk:>11.1f}x")
+    print("(b) block of rooms (walls, floors, roofs; 6 facetons a room)")
+    print(f"{'N':>6} {'kernel ms':>10} {'naive ms':>9} {'naive/kernel':>12} {'closed shells':>14}")
+    for n in sizes:
+        fs = rooms(n)
+        rep = 20 if n <= 100 else 5
+        tk = best_of(lambda: bound(fs), rep)
+        tn = best_of(lambda: naive(fs), 1 if n >= 300 else 3)
+        mesh = bound(fs)
+        closed = sum(1 for s in mesh.shells if s.closed)
+        print(f"{len(fs):>6} {tk * 1e3:>10.2f} {tn * 1e3:>9.1f} {tn / tk:>11.1f}x {closed:>7}/{len(mesh.shells)}")
+    if not quick:
+        print("(c) city block, separate process")
+        out = subprocess.run([sys.executable, __file__, "--city-child"], capture_output=True,
+                             text=True, check=True).stdout.split()
+        n, ms, peak, grown, closed, shells, cuts, screened = out
+        print(f"  N={n}: {float(ms) / 1e3:.2f} s, peak RSS {peak} MiB ({grown} MiB for bounding), "
+              f"{closed}/{shells} closed shells, {cuts} cuts, {screened} pairs screened "
+              f"(all pairs would be {int(n) * (int(n) - 1) // 2})")
+
+
+if __name__ == "__main__":
+    if "--city-child" in sys.argv:
+        city_child()
+    else:
+        main()

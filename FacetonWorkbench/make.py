@@ -24,16 +24,27 @@ from .objects.group import FacetonGroup, FacetonModel
 __all__ = ["make_model", "make_faceton", "make_group", "transaction", "models"]
 
 
+_depth = {}  # document name -> nesting depth of transaction() blocks
+
+
 @contextlib.contextmanager
 def transaction(doc, name: str):
-    """One undo step named ``name``; aborted (and its new objects removed) on error."""
-    own = not doc.HasPendingTransaction
+    """One undo step named ``name``; aborted (and its new objects removed) on error.
+
+    Nested blocks (``make_faceton`` inside a scene load, say) join the outermost one, and so
+    does a block run while the caller has a transaction with changes pending. FreeCAD opens
+    transactions lazily, so the nesting is counted here rather than read from the document.
+    """
+    depth = _depth.get(doc.Name, 0)
+    own = depth == 0 and not doc.HasPendingTransaction
     before = {o.Name for o in doc.Objects}
     if own:
         doc.openTransaction(name)
+    _depth[doc.Name] = depth + 1
     try:
         yield
     except BaseException:
+        _depth[doc.Name] = depth
         if own:
             doc.abortTransaction()
         # With undo disabled (UndoMode 0, FreeCADCmd's default) abort restores nothing:
@@ -43,6 +54,7 @@ def transaction(doc, name: str):
                 doc.removeObject(n)
         raise
     else:
+        _depth[doc.Name] = depth
         if own:
             doc.commitTransaction()
 

@@ -73,13 +73,56 @@ def neighbours(points: np.ndarray, radius: float, query: np.ndarray | None = Non
     return qi[keep], qj[keep]
 
 
+def close_pairs(points: np.ndarray, radius: float):
+    """All (a, b), a != b, with |points[a] - points[b]| <= radius, for a tiny radius.
+
+    Made for vertex fusion, where the radius is far below the spacing of the points:
+    points are hashed into cells 1024 radii wide; pairs within a cell are found by
+    comparing neighbours in cell order, and only the few points within ``radius`` of a
+    cell wall are looked up in the neighbouring cells.
+    """
+    n = len(points)
+    size = 1024.0 * radius
+    origin = points.min(axis=0)
+    rel = (points - origin) / size
+    cells = np.floor(rel).astype(np.int64)
+    keys = _keys(cells)
+    order = np.argsort(keys, kind="stable")
+    skeys = keys[order]
+    starts = np.flatnonzero(np.r_[True, skeys[1:] != skeys[:-1]])
+    longest = int(np.diff(np.r_[starts, n]).max())
+    if longest > 64:  # crowded cells: the general search is cheaper
+        return neighbours(points, radius)
+    out_a, out_b = [], []
+    for shift in range(1, longest):
+        same = skeys[shift:] == skeys[:-shift]
+        if not same.any():
+            break
+        a, b = order[:-shift][same], order[shift:][same]
+        out_a.append(a)
+        out_b.append(b)
+    frac = rel - cells
+    wall = ((frac < 1.0 / 1024.0) | (frac > 1.0 - 1.0 / 1024.0)).any(axis=1)
+    if wall.any():
+        qa, qb = neighbours(points, radius, np.flatnonzero(wall))
+        out_a.append(qa)
+        out_b.append(qb)
+    if not out_a:
+        return np.zeros(0, np.int64), np.zeros(0, np.int64)
+    a = np.concatenate(out_a)
+    b = np.concatenate(out_b)
+    d = points[a] - points[b]
+    keep = (np.einsum("ij,ij->i", d, d) <= radius * radius) & (a != b)
+    return a[keep], b[keep]
+
+
 def clusters(points: np.ndarray, radius: float) -> np.ndarray:
     """Label each point with the smallest index of its cluster (single linkage at ``radius``)."""
     n = len(points)
     label = np.arange(n)
     if n < 2:
         return label
-    a, b = neighbours(points, radius)
+    a, b = close_pairs(points, radius)
     if len(a) == 0:
         return label
     # min-label propagation; chains are short (coincident intersection points), so this

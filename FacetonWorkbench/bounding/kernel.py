@@ -157,40 +157,52 @@ def _clip_all(V, cnt, lab, n, d, new_label, eps):
     return pts[:, :width].copy(), new_cnt, labs[:, :width].copy()
 
 
-def initial_polygons(setup: Setup):
-    """Each plane clipped to the region (scene box and ground), as Python polygon lists."""
+def initial_arrays(setup: Setup):
+    """Each plane clipped to the region (scene box and ground), as padded arrays
+    (V (n, w, 3), cnt (n,), labels (n, w)); a plane missing the region has ``cnt`` 0."""
     n = setup.n
     lo = setup.box_lo.copy()
     hi = setup.box_hi.copy()
-    ground_low = max(lo[2], setup.ground)
     centre = 0.5 * (lo + hi)
     e1, e2 = _basis(setup.N)
     c = centre[None, :] - ((centre @ setup.N.T) - setup.D)[:, None] * setup.N
     h = setup.scale
-    corners = np.stack([c - h * e1 - h * e2, c + h * e1 - h * e2,
-                        c + h * e1 + h * e2, c - h * e1 + h * e2], axis=1)
-    V = corners
+    V = np.stack([c - h * e1 - h * e2, c + h * e1 - h * e2,
+                  c + h * e1 + h * e2, c - h * e1 + h * e2], axis=1)
     cnt = np.full(n, 4, dtype=np.int64)
     lab = np.full((n, 4), P.BOX, dtype=np.int64)
     planes = [((1, 0, 0), lo[0], P.BOX), ((-1, 0, 0), -hi[0], P.BOX),
               ((0, 1, 0), lo[1], P.BOX), ((0, -1, 0), -hi[1], P.BOX),
               ((0, 0, -1), -hi[2], P.BOX)]
     if setup.ground >= lo[2]:
-        planes.append(((0, 0, 1), ground_low, P.GROUND))
+        planes.append(((0, 0, 1), setup.ground, P.GROUND))
     else:
         planes.append(((0, 0, 1), lo[2], P.BOX))
     for normal, d, label in planes:
         V, cnt, lab = _clip_all(V, cnt, lab, np.array(normal, float), d, label, setup.eps)
-    polys, labels = [], []
-    Vl = V.tolist()
-    Ll = lab.tolist()
-    for i in range(n):
+    # fuse near-coincident consecutive vertices (a plane through a box corner), per row
+    width = V.shape[1]
+    idx = np.arange(width)[None, :]
+    nxt = np.where(idx + 1 < cnt[:, None], idx + 1, 0)
+    gap = np.linalg.norm(np.take_along_axis(V, nxt[:, :, None], axis=1) - V, axis=2)
+    for i in np.nonzero(((gap <= setup.merge) & (idx < cnt[:, None])).any(axis=1))[0].tolist():
         m = int(cnt[i])
-        poly, labs = P.dedupe([tuple(v) for v in Vl[i][:m]], Ll[i][:m], setup.merge)
-        if len(poly) < 3:
-            poly, labs = [], []
-        polys.append(poly)
-        labels.append(labs)
+        poly, labs = P.dedupe([tuple(v) for v in V[i, :m].tolist()], lab[i, :m].tolist(),
+                              setup.merge)
+        cnt[i] = len(poly) if len(poly) >= 3 else 0
+        if cnt[i]:
+            V[i, :len(poly)] = poly
+            lab[i, :len(poly)] = labs
+    cnt[cnt < 3] = 0
+    return V, cnt, lab
+
+
+def initial_polygons(setup: Setup):
+    """:func:`initial_arrays` as Python polygon lists (vertex tuples, edge labels)."""
+    V, cnt, lab = initial_arrays(setup)
+    Vl, Ll = V.tolist(), lab.tolist()
+    polys = [[tuple(v) for v in Vl[i][:int(cnt[i])]] for i in range(setup.n)]
+    labels = [Ll[i][:int(cnt[i])] for i in range(setup.n)]
     return polys, labels
 
 
@@ -202,17 +214,31 @@ class State:
     path (:meth:`process`) converts one row to Python lists and back.
     """
 
-    def __init__(self, setup: Setup, polys, labels):
+    def __init__(self, setup: Setup, polys=None, labels=None, arrays=None):
+        """From Python polygon lists, or (faster) from :func:`initial_arrays`' output."""
         self.s = setup
         n = setup.n
+        self.pts = [tuple(p) for p in setup.P.tolist()]
+        self.nrm = [tuple(v) for v in setup.N.tolist()]
+        self.off = setup.D.tolist()
+        if arrays is not None:
+            V, cnt, L = arrays
+            cap = V.shape[1] + 4
+            self.V = np.zeros((n, cap, 3))
+            self.L = np.zeros((n, cap), dtype=np.int64)
+            self.V[:, : V.shape[1]] = V
+            self.L[:, : V.shape[1]] = L
+            self.cnt = cnt.astype(np.int64).copy()
+            dv = V - setup.P[:, None, :]
+            d2 = np.where(np.arange(V.shape[1])[None, :] < cnt[:, None],
+                          np.einsum("kvc,kvc->kv", dv, dv), 0.0)
+            self.r = np.sqrt(d2.max(axis=1)) if V.shape[1] else np.zeros(n)
+            return
         cap = max(8, max((len(p) for p in polys), default=0) + 4)
         self.V = np.zeros((n, cap, 3))
         self.L = np.zeros((n, cap), dtype=np.int64)
         self.cnt = np.zeros(n, dtype=np.int64)
         self.r = np.zeros(n)
-        self.pts = [tuple(p) for p in setup.P.tolist()]
-        self.nrm = [tuple(v) for v in setup.N.tolist()]
-        self.off = setup.D.tolist()
         for i in range(n):
             self._store(i, polys[i], labels[i])
 
@@ -569,8 +595,7 @@ def bound_plain(facetons: Sequence[Faceton], ground: float = 0.0, margin: float 
     if not math.isfinite(ground):
         raise ValueError(f"bound: ground must be finite, got {ground!r}")
     setup = Setup(facetons, ground, margin)
-    polys, labels = initial_polygons(setup)
-    state = State(setup, polys, labels)
+    state = State(setup, arrays=initial_arrays(setup))
     st = {"screened": 0, "candidates": 0, "cuts": 0, "bands": 0, "rounds": 0}
     if setup.n <= ALL_PAIRS_MAX:
         ii, jj, dist = _all_pairs(setup)

@@ -494,7 +494,7 @@ def _run_pairs(state: State, ii, jj, dist, stats):
     """
     total = len(ii)
     start = 0
-    chunk = 256
+    chunk = 32 if state.s.n <= ALL_PAIRS_MAX else 256
     while start < total:
         stop = min(total, start + chunk)
         passed = _screen(state, ii[start:stop], jj[start:stop], dist[start:stop])

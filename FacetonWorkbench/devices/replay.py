@@ -185,3 +185,5 @@ class ReplaySource(Source):
                     self._publish(rec[2].replace(timestamp=now, source=name))
             if not self.loop or not records:
                 return
+            if records[-1][1] <= 0.0 and stopping.wait(0.01):   # a zero-length loop must
+                return                                          # not spin the CPU

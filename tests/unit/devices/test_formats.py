@@ -15,7 +15,7 @@ from FacetonWorkbench.devices.formats import (DATAGRAM_FORMATS, LINE_FORMATS, De
                                               parse_razor_line)
 from FacetonWorkbench.devices.pose import (Pose, quat_from_axis_angle, quat_to_matrix, rotate)
 from FacetonWorkbench.devices.serial_source import LineFramer
-from conftest import approx_tuple, same_rotation
+from device_helpers import approx_tuple, same_rotation
 
 S = math.sqrt(0.5)
 

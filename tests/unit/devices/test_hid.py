@@ -21,7 +21,7 @@ from FacetonWorkbench.devices.hid_source import (SPACEMICE, UDEV_RULE, RecordedH
                                                  map_axes, not_found_message, parse_report,
                                                  processes_holding, write_hidlog)
 from FacetonWorkbench.devices.pose import qangle, quat_from_axis_angle, rotate
-from conftest import ROOT, SESSIONS, Collector, approx_tuple, same_rotation, wait_for
+from device_helpers import ROOT, SESSIONS, Collector, approx_tuple, same_rotation, wait_for
 
 
 def r3(rid, a, b, c):

@@ -8,7 +8,7 @@ from FacetonWorkbench.devices.pose import (Pose, button_events, ned_to_zup_posit
                                            ned_to_zup_rotation, qconj, qmul, qnormalize,
                                            qslerp, quat_from_axis_angle, quat_from_euler_zyx,
                                            quat_from_matrix, quat_to_matrix, rotate)
-from conftest import approx_tuple, same_rotation
+from device_helpers import approx_tuple, same_rotation
 
 finite = st.floats(-1.0, 1.0, allow_nan=False)
 quats = st.tuples(finite, finite, finite, finite).filter(

@@ -9,7 +9,7 @@ import pytest
 from FacetonWorkbench.devices import (DeviceNotFound, FormatError, PoseStream, Recorder,
                                       load_session, open_source)
 from FacetonWorkbench.devices.pose import quat_from_axis_angle
-from conftest import Collector, approx_tuple, same_rotation, wait_for
+from device_helpers import Collector, approx_tuple, same_rotation, wait_for
 
 
 def record_udp_session(path, n=40, gap=0.01):

@@ -9,7 +9,7 @@ import pytest
 
 from FacetonWorkbench.devices import ConfigError, PoseStream, open_source
 from FacetonWorkbench.devices.pose import qnormalize
-from conftest import ROOT, Collector, Pty, approx_tuple, same_rotation, wait_for
+from device_helpers import ROOT, Collector, Pty, approx_tuple, same_rotation, wait_for
 
 S = 0.7071067811865476
 

@@ -12,7 +12,7 @@ import pytest
 from FacetonWorkbench.devices import (ButtonMap, Clutch, ConfigError, OneEuroPose, Pose,
                                       PoseStream, Source, open_source)
 from FacetonWorkbench.devices.pose import qangle, quat_from_axis_angle, rotate
-from conftest import Collector, approx_tuple, same_rotation, wait_for
+from device_helpers import Collector, approx_tuple, same_rotation, wait_for
 
 
 def write_session(path, poses, buttons=()):

@@ -10,7 +10,7 @@ import pytest
 
 from FacetonWorkbench.devices import ConfigError, PoseStream, open_source
 from FacetonWorkbench.devices.pose import quat_from_axis_angle, quat_to_matrix
-from conftest import Collector, approx_tuple, same_rotation, wait_for
+from device_helpers import Collector, approx_tuple, same_rotation, wait_for
 
 
 @pytest.fixture

@@ -130,10 +130,14 @@ def export_step(shapes_or_objects: Iterable, path: str) -> None:
 
 
 def read_ifc(path: str) -> List[dict]:
-    """The building elements of an IFC file: ``{"class", "name", "volume"}`` (volume mm^3)."""
+    """The building elements of an IFC file: ``{"class", "name", "volume"}`` (volume mm^3).
+
+    Geometry comes from ifcopenshell's own engine (``ifcopenshell.geom``), which converts the
+    file's length unit to metres; the volume is that of the closed triangulation.
+    """
+    import numpy as np
     import ifcopenshell
     import ifcopenshell.geom
-    import ifcopenshell.util.shape
 
     f = ifcopenshell.open(path)
     settings = ifcopenshell.geom.settings()
@@ -141,10 +145,11 @@ def read_ifc(path: str) -> List[dict]:
     for e in f.by_type("IfcElement"):
         if e.is_a("IfcOpeningElement") or e.Representation is None:
             continue
-        shape = ifcopenshell.geom.create_shape(settings, e)
-        # create_shape returns geometry in metres (the engine converts the file's units)
-        vol_m3 = ifcopenshell.util.shape.get_volume(shape.geometry)
-        out.append({"class": e.is_a(), "name": e.Name, "volume": vol_m3 * 1e9})
+        geom = ifcopenshell.geom.create_shape(settings, e).geometry
+        v = np.asarray(geom.verts, dtype=float).reshape(-1, 3)
+        t = np.asarray(geom.faces, dtype=np.int64).reshape(-1, 3)
+        vol_m3 = float(np.einsum("ij,ij->i", v[t[:, 0]], np.cross(v[t[:, 1]], v[t[:, 2]])).sum()) / 6
+        out.append({"class": e.is_a(), "name": e.Name, "volume": abs(vol_m3) * 1e9})
     return out
 
 

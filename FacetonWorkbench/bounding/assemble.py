@@ -122,30 +122,49 @@ def _wide(verts, ids, normal, merge):
     return area > merge * perimeter
 
 
+def _t_candidates(setup, verts, faces, flabels, owners_idx):
+    """(face, vertex) pairs where the vertex, taken from a face that bounds this face or
+    that this face bounds, lies on this face's plane but is not one of its corners."""
+    nf = len(faces)
+    sizes = np.fromiter((len(f) for f in faces), dtype=np.int64, count=nf)
+    starts = np.cumsum(sizes) - sizes
+    fv_face = np.repeat(np.arange(nf), sizes)
+    fv_vert = np.fromiter((v for f in faces for v in f), dtype=np.int64, count=int(sizes.sum()))
+    fv_lab = np.fromiter((l for labs in flabels for l in labs), dtype=np.int64, count=len(fv_vert))
+    face_of = np.full(setup.n + 1, -1, dtype=np.int64)
+    face_of[np.asarray(owners_idx, dtype=np.int64)] = np.arange(nf)
+    other = face_of[np.where(fv_lab >= 0, fv_lab, setup.n)]
+    ok = (other >= 0) & (other != fv_face)
+    a = np.concatenate([fv_face[ok], other[ok]])
+    b = np.concatenate([other[ok], fv_face[ok]])
+    pair = np.unique(a * nf + b)
+    a, b = pair // nf, pair % nf
+    # every vertex of face b is a candidate for face a
+    cnt = sizes[b]
+    owner = np.repeat(np.arange(len(a)), cnt)
+    pos = np.arange(int(cnt.sum())) - np.repeat(np.cumsum(cnt) - cnt, cnt) + np.repeat(starts[b], cnt)
+    cf, cv = a[owner], fv_vert[pos]
+    o = np.asarray(owners_idx, dtype=np.int64)[cf]
+    on = np.abs(np.einsum("ij,ij->i", verts[cv], setup.N[o]) - setup.D[o]) <= setup.merge
+    cf, cv = cf[on], cv[on]
+    key = np.unique(cf * len(verts) + cv)
+    own = fv_face * len(verts) + fv_vert
+    key = key[~np.isin(key, own)]
+    return key // len(verts), key % len(verts)
+
+
 def _insert_t_vertices(setup, verts, faces, flabels, owners_idx):
-    face_of = {o: fi for fi, o in enumerate(owners_idx)}
-    neigh = [set() for _ in faces]
-    for fi, labs in enumerate(flabels):
-        for l in labs:
-            fj = face_of.get(l)
-            if fj is not None and fj != fi:
-                neigh[fi].add(fj)
-                neigh[fj].add(fi)
+    if not faces:
+        return
+    cf, cv = _t_candidates(setup, verts, faces, flabels, owners_idx)
+    if len(cf) == 0:
+        return
     tol = setup.merge
-    N, D = setup.N, setup.D
-    for fi, f in enumerate(faces):
-        if not neigh[fi]:
-            continue
-        own = set(f)
-        cand = {v for fj in neigh[fi] for v in faces[fj]} - own
-        if not cand:
-            continue
-        cand = np.fromiter(cand, dtype=np.int64)
-        o = owners_idx[fi]
-        on = np.abs(verts[cand] @ N[o] - D[o]) <= tol
-        cand = cand[on]
-        if len(cand) == 0:
-            continue
+    bounds = np.flatnonzero(np.r_[True, cf[1:] != cf[:-1], True])
+    for g in range(len(bounds) - 1):
+        fi = int(cf[bounds[g]])
+        cand = cv[bounds[g]:bounds[g + 1]]
+        f = faces[fi]
         C = verts[cand]
         m = len(f)
         A = verts[f]

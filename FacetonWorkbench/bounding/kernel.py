@@ -124,15 +124,22 @@ def _basis(normals: np.ndarray):
     return e1, e2
 
 
-def _clip_all(V, cnt, lab, n, d, new_label, eps):
-    """Vectorised Sutherland-Hodgman: clip every padded polygon to ``n . x >= d``."""
+def _clip_all(V, cnt, lab, n, d, new_label, eps, s=None):
+    """Vectorised Sutherland-Hodgman: clip every padded polygon to ``n . x >= d``.
+
+    ``n``, ``d`` and ``new_label`` are one plane for all rows or one per row; ``s`` may
+    pass the signed vertex distances when the caller has them already.
+    """
     k, cap = cnt.shape[0], V.shape[1]
     idx = np.arange(cap)[None, :]
     valid = idx < cnt[:, None]
     nxt = np.where(idx + 1 < cnt[:, None], idx + 1, 0)
-    if np.ndim(n) == 2:
-        s = np.einsum("kvc,kc->kv", V, n) - np.asarray(d)[:, None]
+    if np.ndim(new_label) == 1:
         new_label = np.asarray(new_label)[:, None]
+    if s is not None:
+        pass
+    elif np.ndim(n) == 2:
+        s = np.einsum("kvc,kc->kv", V, n) - np.asarray(d)[:, None]
     else:
         s = V @ n - d
     s = np.where(valid, s, 0.0)
@@ -365,30 +372,37 @@ class State:
             return cuts
         a, b, Na, Nb = a[ex], b[ex], Na[ex], Nb[ex]
         u = u[ex] / ln[ex, None]
-        lo_a, hi_a = _chords(self, a, Nb, s.D[b], u)
-        lo_b, hi_b = _chords(self, b, Na, s.D[a], u)
-        fire = (np.minimum(hi_a, hi_b) - np.maximum(lo_a, lo_b)) > s.merge
-        if not fire.any():
-            return cuts
-        a, b, Na, Nb = a[fire], b[fire], Na[fire], Nb[fire]
+        K = len(a)
+        # both polygons of every pair in one pass: rows a against planes b, rows b against a
         rows = np.concatenate([a, b])
         by = np.concatenate([b, a])
         n_by = np.concatenate([Nb, Na])
         d_by = s.D[by]
+        cnt = self.cnt[rows]
+        cap = int(cnt.max())
+        V = self.V[rows, :cap]
+        valid = np.arange(cap)[None, :] < cnt[:, None]
+        sd = np.einsum("kvc,kc->kv", V, n_by) - d_by[:, None]
+        t = np.einsum("kvc,kc->kv", V, np.concatenate([u, u]))
+        lo, hi = _interval(sd, t, cnt, valid, s.eps)
+        fire = (np.minimum(hi[:K], hi[K:]) - np.maximum(lo[:K], lo[K:])) > s.merge
+        if not fire.any():
+            return cuts
         side = np.einsum("ij,ij->i", s.P[rows], n_by) - d_by
         sgn = np.where(side > s.eps, 1.0, np.where(side < -s.eps, -1.0, 0.0))
-        keep = sgn != 0
-        rows, by, n_by, d_by, sgn = rows[keep], by[keep], n_by[keep], d_by[keep], sgn[keep]
-        if len(rows) == 0:
-            return cuts
-        self._clip_rows(rows, n_by * sgn[:, None], d_by * sgn, by)
+        sd *= sgn[:, None]
+        worst = np.where(valid, sd, np.inf).min(axis=1)
+        need = np.concatenate([fire, fire]) & (sgn != 0) & (worst < -s.eps)
+        if need.any():
+            k = np.nonzero(need)[0]
+            self._clip_rows(rows[k], V[k], cnt[k], sd[k], by[k])
         return cuts + int(fire.sum())
 
-    def _clip_rows(self, rows, n, d, new_label):
+    def _clip_rows(self, rows, V, cnt, sd, new_label):
+        """Clip polygons ``rows`` (their vertices ``V``, counts ``cnt``) to ``sd >= 0``."""
         s = self.s
-        cap = int(self.cnt[rows].max())
-        V, cnt, L = _clip_all(self.V[rows, :cap], self.cnt[rows], self.L[rows, :cap], n, d,
-                              new_label, s.eps)
+        V, cnt, L = _clip_all(V, cnt, self.L[rows, :V.shape[1]], None, None, new_label,
+                              s.eps, s=sd)
         # fuse consecutive vertices closer than the merge tolerance: rare, done per row
         width = V.shape[1]
         idx = np.arange(width)[None, :]
@@ -445,24 +459,30 @@ def _screen(state: State, ii: np.ndarray, jj: np.ndarray, dist: np.ndarray) -> n
     if exact.any():
         e = np.nonzero(exact)[0]
         ue = u[e] / ln[e, None]
-        lo_a, hi_a = _chords(state, a[e], Nb[e], s.D[b[e]], ue)
-        lo_b, hi_b = _chords(state, b[e], Na[e], s.D[a[e]], ue)
-        res[e] = (np.minimum(hi_a, hi_b) - np.maximum(lo_a, lo_b)) > s.merge
+        K = len(e)
+        lo, hi = _chords(state, np.concatenate([a[e], b[e]]), np.concatenate([Nb[e], Na[e]]),
+                         np.concatenate([s.D[b[e]], s.D[a[e]]]), np.concatenate([ue, ue]))
+        res[e] = (np.minimum(hi[:K], hi[K:]) - np.maximum(lo[:K], lo[K:])) > s.merge
     ok[idx] = res
     return ok
 
 
 def _chords(state: State, rows, n, d, u):
     """Vectorised :func:`polygon.chord` for polygons ``rows`` against planes (n, d)."""
-    eps = state.s.eps
     cnt = state.cnt[rows]
     cap = max(int(cnt.max()), 1)
     V = state.V[rows, :cap]
-    idx = np.arange(cap)[None, :]
-    valid = idx < cnt[:, None]
-    nxt = np.where(idx + 1 < cnt[:, None], idx + 1, 0)
-    s = np.einsum("kvc,kc->kv", V, n) - d[:, None]
+    valid = np.arange(cap)[None, :] < cnt[:, None]
+    sd = np.einsum("kvc,kc->kv", V, n) - d[:, None]
     t = np.einsum("kvc,kc->kv", V, u)
+    return _interval(sd, t, cnt, valid, state.s.eps)
+
+
+def _interval(s, t, cnt, valid, eps):
+    """Chord intervals (lo, hi) along u from signed distances ``s`` and abscissae ``t``."""
+    cap = s.shape[1]
+    idx = np.arange(cap)[None, :]
+    nxt = np.where(idx + 1 < cnt[:, None], idx + 1, 0)
     sb = np.take_along_axis(s, nxt, axis=1)
     tb = np.take_along_axis(t, nxt, axis=1)
     on = valid & (np.abs(s) <= eps)

@@ -54,20 +54,15 @@ def neighbours(points: np.ndarray, radius: float, query: np.ndarray | None = Non
     order = np.argsort(keys, kind="stable")
     skeys = keys[order]
     q = np.arange(n) if query is None else np.asarray(query, dtype=np.int64)
-    qcells = cells[q]
-    out_q, out_j = [], []
-    for off in _OFFSETS:
-        k = _keys(qcells + off)
-        lo = np.searchsorted(skeys, k, "left")
-        hi = np.searchsorted(skeys, k, "right")
-        owner, pos = _expand(lo, hi)
-        if len(owner):
-            out_q.append(q[owner])
-            out_j.append(order[pos])
-    if not out_q:
+    # all 27 neighbour cells of every query point in one vectorised lookup
+    k = _keys((cells[q][:, None, :] + _OFFSETS[None, :, :]).reshape(-1, 3))
+    lo = np.searchsorted(skeys, k, "left")
+    hi = np.searchsorted(skeys, k, "right")
+    owner, pos = _expand(lo, hi)
+    if len(owner) == 0:
         return np.zeros(0, np.int64), np.zeros(0, np.int64)
-    qi = np.concatenate(out_q)
-    qj = np.concatenate(out_j)
+    qi = q[owner // len(_OFFSETS)]
+    qj = order[pos]
     diff = points[qi] - points[qj]
     keep = (np.einsum("ij,ij->i", diff, diff) <= radius * radius) & (qi != qj)
     return qi[keep], qj[keep]

@@ -1,0 +1,1129 @@
+"""Faceton groups and group-tree bounding: section 5.2 of the paper, made precise.
+
+A scene is a tree: a :class:`Group` holds facetons and groups, and names one faceton of
+its subtree as its *kernel* (the handle the user moves it by). :func:`bound_group` bounds
+the tree bottom-up and returns the same :class:`~.mesh.Mesh` as the plain kernel, every
+face still owned by a faceton.
+
+The paper calls its group algorithm exploratory. Every decision this implementation
+takes is listed here; the tests in ``tests/unit/groups`` pin each one down.
+
+Decisions
+---------
+G1. **Region and tolerances of the whole tree.** The scene box, the ground and the
+    tolerances (``eps``, ``merge``, distance quantum) are computed once, exactly as the
+    plain kernel computes them, from *all* facetons of the tree, and every group of the
+    tree is bounded inside that same region. A subgroup is therefore not influenced by how
+    big its own point cloud is.
+G2. **Leaves.** A group whose children are all facetons is bounded with the plain kernel
+    (5.1) inside the tree's region. A root that is such a group gives exactly
+    ``bound_plain`` of its facetons.
+G3. **Units.** In a group with group children, each child group's mesh is one *unit*.
+    The group's own (loose) facetons are bounded together with the plain kernel and form
+    one more unit, the *loose unit*: a loose faceton is a group of one whose kernel is
+    itself, so the loose unit's kernels are all its facetons. (Bounding each loose faceton
+    as its own unit would let a plane pass through a plane whenever their current polygons
+    only partly overlap, which is not 5.1 and not what a user of plain facetons expects.)
+G4. **Pair order.** The distance of two units is the smallest distance between a kernel
+    point of one and a kernel point of the other (a group has one kernel point, the loose
+    unit has all its points); for two single facetons this is 5.1's distance. It is the
+    point the user sees and moves, and it does not depend on the meshes, which themselves
+    depend on the order (the closest points of two touching meshes would be 0 for every
+    touching pair). Pairs are processed closest first; distances are compared in units of
+    the kernel's quantum and ties are broken by the units' geometric rank (the lowest rank,
+    by point and normal, of their kernel facetons), never by input order.
+G5. **Pair of meshes: segmentation.** Every face of one unit is intersected with every
+    face of the other whose bounding box it meets. Two non-parallel faces meet along the
+    *intersection* ``S``: the stretch of their planes' common line inside both faces
+    (positive length required). A face is split along the full line of ``S`` (not only along
+    ``S``), but only the pieces that ``S`` enters are split, so every piece stays convex and
+    a face is not chopped by lines that never touch it. A piece edge lying on the line is a
+    *barrier* when it lies within ``S``; the part of a cut beyond the end of ``S`` is an
+    ordinary edge. Parallel (and coplanar) faces of two units do not intersect: coplanar
+    overlapping faces of two groups are both kept (a documented limitation).
+G6. **Propagation.** Each unit floods its pieces from its *seeds*: the piece of each kernel
+    faceton that holds the kernel's point (or is nearest to it). A unit whose mesh has
+    connected components without a kernel seeds each of them with the faceton of that
+    component nearest to the kernel point (ties by rank), so a group made of two separate
+    boxes keeps both. The flood crosses ordinary edges freely; inside the region bounded
+    by barriers it is instantaneous. A unit *arrives* at an intersection when it floods a
+    piece that touches ``S`` (an edge of the piece overlaps ``S``, cut or original edge).
+    At a barrier the front pauses and is queued with its geodesic distance from the
+    kernel. The front with the smallest distance is taken next: if the other unit has
+    arrived at that intersection, the intersection is *closed* and the front stops;
+    otherwise it is *open* and the flood goes on beyond it (instantly again, queuing new
+    fronts). When the queue is empty, the pieces not reached are dropped.
+    Consequence: two meshes crossing once (an X) where both kernels' regions reach the
+    crossing give an L (both trimmed), as two plain facetons would; a crossing only one
+    side reaches is passed through.
+G7. **Geodesic distance** is approximated on the dual graph: from the seed point to the
+    seed piece's centroid, then centroid -> shared-edge midpoint -> centroid; a front's
+    distance is its piece's distance plus the way from the centroid to the barrier edge's
+    midpoint; a component seeded as in G6 starts at the straight distance from the kernel
+    point. Fronts are compared in quanta, ties broken by the barrier midpoint (lexicographic)
+    and then the unit's rank.
+G8. **Contacts along existing edges.** Only cuts through a face make barriers. A mesh whose
+    existing edge lies on the other's face (a fold exactly on a wall, a pillar's bottom on
+    the floor) is not stopped there; the edge still counts for arriving (G6), so a floor
+    under a pillar that stands on the ground closes around it.
+G9. **Assembly of a group's mesh.** The trimmed units are put together: vertices closer
+    than ``merge`` fused, vertices lying on another face's edge along an intersection line
+    inserted (T-junctions), coplanar pieces of one faceton that share an edge used by no
+    other face merged back while their union is convex, windings made consistent and closed
+    shells turned outwards. Faces stay convex; a faceton may own several faces when what is
+    left of it is not convex.
+
+Figure 12 of the paper (meshes that intersect many times) is reproduced in the tests: the
+result is what G6 says, not what a user may want; see ``docs/groups.md``.
+"""
+
+from __future__ import annotations
+
+import heapq
+import math
+from collections import defaultdict
+from dataclasses import dataclass, field
+from typing import Dict, List, Optional, Sequence, Tuple
+
+import numpy as np
+
+from . import kernel as K
+from .assemble import assemble
+from .faceton import Faceton
+from .mesh import Mesh
+from .spatial import clusters
+from .transform import Pose, check_rotation
+
+BOX_SOURCE = ""
+GROUND_SOURCE = "ground"
+
+
+# ------------------------------------------------------------------------------------------
+# the tree
+# ------------------------------------------------------------------------------------------
+@dataclass(frozen=True, eq=False)
+class Group:
+    """A node of the scene tree: ``children`` are :class:`Faceton` and :class:`Group`.
+
+    ``kernel`` names a faceton of the subtree (at any depth): the group's handle, where its
+    propagation starts (module docstring, G6). Only the root may have no kernel (the root
+    is never a unit of a larger group). ``preset`` carries, for predefined groups, the
+    generator's kind and parameters (see :mod:`.presets`); the kernel ignores it.
+
+    Construction validates: names non-empty strings, unique across every faceton and group
+    of the subtree (each item is in at most one group), kernel a faceton of the subtree.
+    """
+
+    name: str
+    children: tuple = ()
+    kernel: Optional[str] = None
+    preset: Optional[dict] = field(default=None, compare=False)
+
+    def __post_init__(self):
+        if not isinstance(self.name, str) or not self.name:
+            raise ValueError(f"group name must be a non-empty string, got {self.name!r}")
+        kids = tuple(self.children)
+        for i, c in enumerate(kids):
+            if not isinstance(c, (Faceton, Group)):
+                raise ValueError(f"group {self.name!r}: child {i} is not a Faceton or Group: {c!r}")
+        object.__setattr__(self, "children", kids)
+        seen: Dict[str, str] = {self.name: "group"}
+        for node in self._walk():
+            if node is self:
+                continue
+            kind = "group" if isinstance(node, Group) else "faceton"
+            if node.name in seen:
+                raise ValueError(f"group {self.name!r}: name {node.name!r} is used twice "
+                                 f"({seen[node.name]} and {kind}); each item belongs to one group")
+            seen[node.name] = kind
+        if self.kernel is not None:
+            if not isinstance(self.kernel, str):
+                raise ValueError(f"group {self.name!r}: kernel must be a faceton name, got {self.kernel!r}")
+            if seen.get(self.kernel) != "faceton":
+                what = "is a group" if seen.get(self.kernel) == "group" else "is not in the group"
+                raise ValueError(f"group {self.name!r}: kernel {self.kernel!r} {what}")
+
+    # -- queries --------------------------------------------------------------------------
+    def _walk(self):
+        stack = [self]
+        while stack:
+            node = stack.pop()
+            yield node
+            if isinstance(node, Group):
+                stack.extend(reversed(node.children))
+
+    def facetons(self) -> List[Faceton]:
+        """All facetons of the subtree, depth first."""
+        return [n for n in self._walk() if isinstance(n, Faceton)]
+
+    def groups(self) -> List["Group"]:
+        """This group and all groups below it, depth first."""
+        return [n for n in self._walk() if isinstance(n, Group)]
+
+    def find(self, name: str):
+        """The faceton or group called ``name`` in the subtree; KeyError if there is none."""
+        for n in self._walk():
+            if n.name == name:
+                return n
+        raise KeyError(f"group {self.name!r} has no member {name!r}")
+
+    def kernel_faceton(self) -> Faceton:
+        if self.kernel is None:
+            raise ValueError(f"group {self.name!r}: has no kernel")
+        return self.find(self.kernel)
+
+    @property
+    def is_leaf(self) -> bool:
+        """True when every child is a faceton (bounded with the plain kernel)."""
+        return all(isinstance(c, Faceton) for c in self.children)
+
+    def depth(self) -> int:
+        return 1 + max((c.depth() for c in self.children if isinstance(c, Group)), default=0)
+
+    # -- editing (groups are values: every edit returns a new tree) -----------------------
+    def transformed(self, motion: Pose, about: Optional[Sequence[float]] = None) -> "Group":
+        """The group moved as one rigid body: rotated by ``motion.rotation`` about ``about``
+        (default: the kernel's point, the handle the user holds), then translated by
+        ``motion.position``. Names, kernel and preset data are kept."""
+        if about is None:
+            about = self.kernel_faceton().point
+        m = motion.about(about)
+        return _map_facetons(self, lambda f: Faceton(f.name, m.point(f.point), m.direction(f.normal)))
+
+    def moved(self, translation=(0.0, 0.0, 0.0), rotation=None) -> "Group":
+        """Shorthand for :meth:`transformed` with a translation and a 3x3 rotation matrix."""
+        R = np.eye(3) if rotation is None else check_rotation(rotation)
+        return self.transformed(Pose(translation, R))
+
+    def without(self, name: str) -> "Group":
+        """The tree with member ``name`` deleted; deleting a group deletes all its members.
+
+        Deleting the kernel faceton of a group that stays raises ValueError (delete the
+        group, or give it another kernel first); deleting the group itself is not possible
+        from inside it."""
+        if name == self.name:
+            raise ValueError(f"group {self.name!r}: cannot delete itself")
+        self.find(name)  # KeyError when absent
+
+        def rec(g: Group) -> Group:
+            kids = []
+            for c in g.children:
+                if c.name == name:
+                    continue
+                kids.append(rec(c) if isinstance(c, Group) else c)
+            if g.kernel == name or (g.kernel is not None and not _contains(kids, g.kernel)):
+                raise ValueError(f"group {g.name!r}: deleting {name!r} would delete its kernel "
+                                 f"{g.kernel!r}; delete the group or choose another kernel")
+            return Group(g.name, tuple(kids), g.kernel, g.preset)
+
+        return rec(self)
+
+    def with_child(self, child, into: Optional[str] = None) -> "Group":
+        """The tree with ``child`` (a faceton or group) added to group ``into`` (default:
+        this group)."""
+        target = self.name if into is None else into
+
+        def rec(g: Group) -> Group:
+            kids = [rec(c) if isinstance(c, Group) else c for c in g.children]
+            if g.name == target:
+                kids.append(child)
+            return Group(g.name, tuple(kids), g.kernel, g.preset)
+
+        if not isinstance(self.find(target), Group):
+            raise ValueError(f"group {self.name!r}: {target!r} is a faceton, not a group")
+        return rec(self)
+
+
+def _contains(children, name) -> bool:
+    for c in children:
+        if c.name == name:
+            return True
+        if isinstance(c, Group) and _contains(c.children, name):
+            return True
+    return False
+
+
+def _map_facetons(g: Group, fn) -> Group:
+    kids = tuple(_map_facetons(c, fn) if isinstance(c, Group) else fn(c) for c in g.children)
+    return Group(g.name, kids, g.kernel, g.preset)
+
+
+# ------------------------------------------------------------------------------------------
+# context shared by the whole tree (G1)
+# ------------------------------------------------------------------------------------------
+class _Context:
+    def __init__(self, root: Group, ground: float, margin):
+        fs = root.facetons()
+        self.setup = K.Setup(fs, ground, margin)  # the plain kernel's region and tolerances
+        s = self.setup
+        self.ground = s.ground
+        self.names = s.names
+        self.index = {n: i for i, n in enumerate(s.names)}
+        self.P, self.N, self.D = s.P, s.N, s.D
+        self.rank = s.rank
+        self.eps, self.merge, self.quantum = s.eps, s.merge, s.quantum
+        self.stats = defaultdict(float)
+
+    def leaf_setup(self, facetons):
+        """A kernel Setup for a subset, with the tree's region and tolerances (hook, see
+        docs/groups.md: ``bound_plain(..., region=...)`` would replace this)."""
+        sub = K.Setup(facetons, self.ground, 1.0)
+        s = self.setup
+        sub.box_lo, sub.box_hi = s.box_lo.copy(), s.box_hi.copy()
+        sub.scale, sub.eps, sub.merge, sub.quantum = s.scale, s.eps, s.merge, s.quantum
+        return sub
+
+
+def _plain_in_region(ctx: _Context, facetons: List[Faceton]) -> Mesh:
+    """The plain kernel (5.1) on ``facetons`` inside the tree's region (G1, G2)."""
+    setup = ctx.leaf_setup(facetons)
+    polys, labels = K.initial_polygons(setup)
+    state = K.State(setup, polys, labels)
+    st = defaultdict(int)
+    if setup.n <= K.ALL_PAIRS_MAX:
+        ii, jj, dist = K._all_pairs(setup)
+        K._run_pairs(state, ii, jj, dist, st)
+    else:
+        K._banded(state, st)
+    return assemble(setup, state.polys, state.labels)
+
+
+# ------------------------------------------------------------------------------------------
+# units: a mesh being trimmed, with its kernels
+# ------------------------------------------------------------------------------------------
+class _Unit:
+    """One child of a group during the group's pair loop (G3).
+
+    ``V`` vertex coordinates (list of 3-tuples), ``faces`` vertex-id lists (convex, on the
+    owner's plane, conforming within the unit), ``owner`` faceton indices, ``src`` per-edge
+    source names. ``kernels`` are faceton indices: one for a group, all for the loose unit.
+    """
+
+    def __init__(self, ctx: _Context, mesh: Mesh, kernels: List[int], loose: bool, name: str,
+                 members: List[int]):
+        self.ctx = ctx
+        self.members = members
+        self.name = name
+        self.loose = loose
+        self.kernels = sorted(kernels, key=lambda i: int(ctx.rank[i]))
+        self.kp = ctx.P[self.kernels]
+        self.rank = int(ctx.rank[self.kernels[0]])
+        self.set_mesh(mesh.vertices.tolist(), [list(f) for f in mesh.faces],
+                      [ctx.index[o] for o in mesh.owners],
+                      [list(s) if s else [BOX_SOURCE] * len(f)
+                       for f, s in zip(mesh.faces, mesh.edge_sources or [()] * len(mesh.faces))])
+
+    def set_mesh(self, V, faces, owner, src):
+        self.V = [tuple(v) for v in V]
+        self.faces, self.owner, self.src = faces, owner, src
+        if faces:
+            Va = np.asarray(self.V, dtype=float)
+            self.Va = Va
+            lo = np.array([Va[f].min(axis=0) for f in faces])
+            hi = np.array([Va[f].max(axis=0) for f in faces])
+        else:
+            self.Va = np.zeros((0, 3))
+            lo = hi = np.zeros((0, 3))
+        self.flo, self.fhi = lo, hi
+        self.lo = lo.min(axis=0) if len(lo) else np.full(3, np.inf)
+        self.hi = hi.max(axis=0) if len(hi) else np.full(3, -np.inf)
+
+
+def _unit_distance(a: _Unit, b: _Unit) -> float:
+    d = a.kp[:, None, :] - b.kp[None, :, :]
+    return float(np.sqrt(np.einsum("ijk,ijk->ij", d, d).min()))
+
+
+# ------------------------------------------------------------------------------------------
+# bounding a tree
+# ------------------------------------------------------------------------------------------
+def bound_group(root: Group, ground: float = 0.0, margin: float | None = None,
+                stats: dict | None = None) -> Mesh:
+    """Bound a group tree (section 5.2, decisions G1-G9 above); return the root's mesh.
+
+    ``ground`` and ``margin`` mean what they mean for plain facetons and apply to the whole
+    tree. ``stats`` (optional dict) receives counters: groups bounded, unit pairs, pairs that
+    intersected, intersections, seconds spent in leaves (plain kernel) and in group work.
+    Raises ValueError for bad input, naming the group.
+    """
+    if not isinstance(root, Group):
+        raise ValueError(f"bound_group: expected a Group, got {root!r}")
+    ground = float(ground)
+    if not math.isfinite(ground):
+        raise ValueError(f"bound: ground must be finite, got {ground!r}")
+    for g in root.groups():
+        if g is not root and g.kernel is None:
+            raise ValueError(f"group {g.name!r}: has no kernel (only the root may omit it)")
+    if not root.facetons():
+        return Mesh(np.zeros((0, 3)), [], [])
+    import time
+    t0 = time.perf_counter()
+    if root.is_leaf:
+        mesh = K.bound_plain(list(root.children), ground=ground, margin=margin)
+        if stats is not None:
+            stats.update({"groups": 1, "leaf_seconds": time.perf_counter() - t0})
+        return mesh
+    ctx = _Context(root, ground, margin)
+    mesh = _bound_node(ctx, root)
+    if stats is not None:
+        stats.update(ctx.stats)
+        stats["seconds"] = time.perf_counter() - t0
+    return mesh
+
+
+def _bound_node(ctx: _Context, g: Group) -> Mesh:
+    import time
+    ctx.stats["groups"] += 1
+    if g.is_leaf:
+        t = time.perf_counter()
+        m = _plain_in_region(ctx, list(g.children))
+        ctx.stats["leaf_seconds"] += time.perf_counter() - t
+        return m
+    loose = [c for c in g.children if isinstance(c, Faceton)]
+    units = []
+    if loose:
+        t = time.perf_counter()
+        m = _plain_in_region(ctx, loose)
+        ctx.stats["leaf_seconds"] += time.perf_counter() - t
+        idx = [ctx.index[f.name] for f in loose]
+        units.append(_Unit(ctx, m, idx, True, g.name, idx))
+    for c in g.children:
+        if isinstance(c, Group):
+            m = _bound_node(ctx, c)
+            units.append(_Unit(ctx, m, [ctx.index[c.kernel]], False, c.name,
+                               [ctx.index[f.name] for f in c.facetons()]))
+    t = time.perf_counter()
+    units.sort(key=lambda u: u.rank)
+    if len(units) == 1:
+        mesh = _assemble(ctx, units, [])
+    else:
+        pairs = []
+        for a in range(len(units)):
+            for b in range(a + 1, len(units)):
+                dq = int(round(_unit_distance(units[a], units[b]) / ctx.quantum))
+                pairs.append((dq, units[a].rank, units[b].rank, a, b))
+        pairs.sort()
+        lines = []
+        for _, _, _, a, b in pairs:
+            ctx.stats["unit_pairs"] += 1
+            _bound_pair(ctx, units[a], units[b], lines)
+        mesh = _assemble(ctx, units, lines)
+    ctx.stats["group_seconds"] += time.perf_counter() - t
+    return mesh
+
+
+# ------------------------------------------------------------------------------------------
+# a pair of units (G5-G8)
+# ------------------------------------------------------------------------------------------
+class _Cut:
+    """The intersection S of face ``fa`` of unit A with face ``fb`` of unit B."""
+
+    __slots__ = ("fa", "fb", "x0", "u", "t0", "t1", "key")
+
+    def __init__(self, fa, fb, x0, u, t0, t1):
+        self.fa, self.fb, self.x0, self.u, self.t0, self.t1 = fa, fb, x0, u, t0, t1
+        mid = x0 + u * (0.5 * (t0 + t1) - float(u @ x0))
+        self.key = tuple(mid.tolist())
+
+
+def _chord(pts: np.ndarray, s: np.ndarray, u: np.ndarray, eps: float):
+    """Interval along ``u`` of a convex polygon's intersection with the plane whose signed
+    vertex distances are ``s`` (closed: vertices within eps count); None if they miss."""
+    t = pts @ u
+    on = np.abs(s) <= eps
+    vals = list(t[on])
+    sb = np.roll(s, -1)
+    tb = np.roll(t, -1)
+    cross = ((s > eps) & (sb < -eps)) | ((s < -eps) & (sb > eps))
+    if cross.any():
+        w = s[cross] / (s[cross] - sb[cross])
+        vals.extend((t[cross] + (tb[cross] - t[cross]) * w).tolist())
+    if not vals:
+        return None
+    return min(vals), max(vals)
+
+
+def _find_cuts(ctx: _Context, A: _Unit, B: _Unit) -> List[_Cut]:
+    if not len(A.faces) or not len(B.faces):
+        return []
+    m = ctx.merge
+    if (A.lo > B.hi + m).any() or (B.lo > A.hi + m).any():
+        return []
+    ov = ((A.flo[:, None, :] <= B.fhi[None, :, :] + m) &
+          (B.flo[None, :, :] <= A.fhi[:, None, :] + m)).all(axis=2)
+    ia, ib = np.nonzero(ov)
+    if not len(ia):
+        return []
+    na = ctx.N[np.asarray(A.owner)[ia]]
+    nb = ctx.N[np.asarray(B.owner)[ib]]
+    u = np.cross(na, nb)
+    ln = np.linalg.norm(u, axis=1)
+    keep = ln >= 1e-12
+    cuts = []
+    eps = ctx.eps
+    for k in np.nonzero(keep)[0].tolist():
+        fa, fb = int(ia[k]), int(ib[k])
+        oa, ob = A.owner[fa], B.owner[fb]
+        n1, n2 = ctx.N[oa], ctx.N[ob]
+        d1, d2 = ctx.D[oa], ctx.D[ob]
+        uu = u[k] / ln[k]
+        pa = A.Va[A.faces[fa]]
+        sa = pa @ n2 - d2
+        if sa.max() < -eps or sa.min() > eps:
+            continue
+        pb = B.Va[B.faces[fb]]
+        sb = pb @ n1 - d1
+        if sb.max() < -eps or sb.min() > eps:
+            continue
+        ca = _chord(pa, sa, uu, eps)
+        if ca is None:
+            continue
+        cb = _chord(pb, sb, uu, eps)
+        if cb is None:
+            continue
+        t0, t1 = max(ca[0], cb[0]), min(ca[1], cb[1])
+        if t1 - t0 <= m:
+            continue
+        c = float(n1 @ n2)
+        det = 1.0 - c * c
+        x0 = ((d1 - d2 * c) * n1 + (d2 - d1 * c) * n2) / det
+        cuts.append(_Cut(fa, fb, x0, uu, t0, t1))
+    return cuts
+
+
+class _Pieces:
+    """The pieces of one unit's faces after splitting along the cuts (G5)."""
+
+    def __init__(self, ctx: _Context, U: _Unit, cuts: List[_Cut], side: int, other_owner, cut_src):
+        self.ctx, self.U = ctx, U
+        self.other_owner, self.cut_src = other_owner, cut_src
+        self.V = list(U.V)
+        self.cache: Dict[tuple, int] = {}
+        self.breaks: Dict[tuple, List[int]] = defaultdict(list)
+        # every face starts as one piece: (ids, labels, sources, face index)
+        self.pieces: List[list] = []
+        self.face_cuts: Dict[int, List[int]] = defaultdict(list)
+        for k, c in enumerate(cuts):
+            self.face_cuts[c.fa if side == 0 else c.fb].append(k)
+        self.cuts = cuts
+        self.side = side
+        by_face: Dict[int, List[int]] = {}
+        for fi, f in enumerate(U.faces):
+            m = len(f)
+            labs = [("e",) + ((f[i], f[(i + 1) % m]) if f[i] < f[(i + 1) % m]
+                              else (f[(i + 1) % m], f[i])) for i in range(m)]
+            by_face[fi] = [len(self.pieces)]
+            self.pieces.append([list(f), labs, list(U.src[fi]), fi])
+        for fi, ks in self.face_cuts.items():
+            ks.sort(key=lambda k: cuts[k].key)
+            for k in ks:
+                self._apply(fi, k, by_face)
+        self.by_face = by_face
+        self._insert_breaks()
+
+    def face_pieces(self, fi):
+        return self.by_face[fi]
+
+    def _apply(self, fi, k, by_face):
+        ctx = self.ctx
+        c = self.cuts[k]
+        other_owner = self.other_owner[k]
+        n = ctx.N[other_owner]
+        d = ctx.D[other_owner]
+        eps = ctx.eps
+        A = c.x0 + c.u * (c.t0 - float(c.u @ c.x0))
+        B = c.x0 + c.u * (c.t1 - float(c.u @ c.x0))
+        fn = ctx.N[self.U.owner[fi]]
+        out = []
+        for pi in by_face[fi]:
+            ids, labs, srcs, _ = self.pieces[pi]
+            pts = np.asarray([self.V[i] for i in ids])
+            s = pts @ n - d
+            if s.max() <= eps or s.min() >= -eps or not _enters(pts, fn, A, B, ctx.merge):
+                out.append(pi)
+                continue
+            pos, neg = self._split(ids, labs, srcs, s.tolist(), n, d, k, self.cut_src[k])
+            self.pieces[pi] = [pos[0], pos[1], pos[2], fi]
+            out.append(pi)
+            self.pieces.append([neg[0], neg[1], neg[2], fi])
+            out.append(len(self.pieces) - 1)
+        by_face[fi] = out
+
+    def _vertex(self, lab, k, a, b, sa, sb, n, d):
+        key = (lab, k)
+        vid = self.cache.get(key)
+        if vid is not None:
+            return vid
+        if lab[0] == "e":  # on an original edge: intersect the whole edge, for sharing
+            p, q = self.V[lab[1]], self.V[lab[2]]
+            sp = p[0] * n[0] + p[1] * n[1] + p[2] * n[2] - d
+            sq = q[0] * n[0] + q[1] * n[1] + q[2] * n[2] - d
+            if (sp > 0) != (sq > 0) and sp != sq:
+                w = sp / (sp - sq)
+            else:  # should not happen; fall back to the sub-edge
+                p, q, w = self.V[a], self.V[b], sa / (sa - sb)
+        else:
+            p, q, w = self.V[a], self.V[b], sa / (sa - sb)
+        x = (p[0] + (q[0] - p[0]) * w, p[1] + (q[1] - p[1]) * w, p[2] + (q[2] - p[2]) * w)
+        vid = len(self.V)
+        self.V.append(x)
+        self.cache[key] = vid
+        self.breaks[lab].append(vid)
+        return vid
+
+    def _split(self, ids, labs, srcs, s, n, d, k, cut_src):
+        eps = self.ctx.eps
+        m = len(ids)
+        cls = [1 if x > eps else (-1 if x < -eps else 0) for x in s]
+        cut = ("k", k)
+        sides = []
+        for sign in (1, -1):
+            o_ids, o_labs, o_src = [], [], []
+            for i in range(m):
+                j = (i + 1) % m
+                ca, cb = cls[i] * sign, cls[j] * sign
+                if ca >= 0:
+                    if cb >= 0:
+                        o_ids.append(ids[i]); o_labs.append(labs[i]); o_src.append(srcs[i])
+                    elif ca > 0:
+                        o_ids.append(ids[i]); o_labs.append(labs[i]); o_src.append(srcs[i])
+                        x = self._vertex(labs[i], k, ids[i], ids[j], s[i], s[j], n, d)
+                        o_ids.append(x); o_labs.append(cut); o_src.append(cut_src)
+                    else:
+                        o_ids.append(ids[i]); o_labs.append(cut); o_src.append(cut_src)
+                elif cb > 0:
+                    x = self._vertex(labs[i], k, ids[i], ids[j], s[i], s[j], n, d)
+                    o_ids.append(x); o_labs.append(labs[i]); o_src.append(srcs[i])
+            sides.append((o_ids, o_labs, o_src))
+        return sides[0], sides[1]
+
+    def _direction(self, lab):
+        if lab[0] == "e":
+            p, q = np.asarray(self.V[lab[1]]), np.asarray(self.V[lab[2]])
+            return q - p
+        return self.cuts[lab[1]].u
+
+    def _insert_breaks(self):
+        if not self.breaks:
+            return
+        dirs = {lab: self._direction(lab) for lab in self.breaks}
+        for piece in self.pieces:
+            ids, labs, srcs, fi = piece
+            if not any(l in self.breaks for l in labs):
+                continue
+            n_ids, n_labs, n_src = [], [], []
+            m = len(ids)
+            for i in range(m):
+                a, b = ids[i], ids[(i + 1) % m]
+                n_ids.append(a); n_labs.append(labs[i]); n_src.append(srcs[i])
+                br = self.breaks.get(labs[i])
+                if not br:
+                    continue
+                u = dirs[labs[i]]
+                ta = float(np.dot(self.V[a], u))
+                tb = float(np.dot(self.V[b], u))
+                tol = self.ctx.merge * float(np.linalg.norm(u))
+                lo, hi = (ta, tb) if ta < tb else (tb, ta)
+                inner = []
+                for x in br:
+                    if x == a or x == b:
+                        continue
+                    tx = float(np.dot(self.V[x], u))
+                    if lo + tol < tx < hi - tol:
+                        inner.append((tx, x))
+                if inner:
+                    inner.sort(reverse=ta > tb)
+                    for _, x in inner:
+                        n_ids.append(x); n_labs.append(labs[i]); n_src.append(srcs[i])
+            piece[0], piece[1], piece[2] = n_ids, n_labs, n_src
+
+
+def _enters(pts: np.ndarray, normal: np.ndarray, A: np.ndarray, B: np.ndarray, merge: float) -> bool:
+    """True when the segment AB runs through the interior of the convex polygon ``pts``
+    over more than ``merge`` (clipped against every edge's inward half-plane)."""
+    c = pts.mean(axis=0)
+    E = np.roll(pts, -1, axis=0) - pts
+    W = np.cross(normal, E)
+    # orient each edge normal towards the centroid
+    sgn = np.sign(np.einsum("ij,ij->i", W, c - pts))
+    sgn[sgn == 0] = 1.0
+    W = W * sgn[:, None]
+    W /= np.maximum(np.linalg.norm(W, axis=1, keepdims=True), 1e-300)
+    fa = np.einsum("ij,ij->i", W, A - pts)
+    fb = np.einsum("ij,ij->i", W, B - pts)
+    t0, t1 = 0.0, 1.0
+    for x, y in zip(fa.tolist(), fb.tolist()):
+        # keep the part with value > merge (strictly inside)
+        if x <= merge and y <= merge:
+            return False
+        if x < merge:
+            t0 = max(t0, (merge - x) / (y - x))
+        elif y < merge:
+            t1 = min(t1, (merge - x) / (y - x))
+        if t1 <= t0:
+            return False
+    return (t1 - t0) * float(np.linalg.norm(B - A)) > merge
+
+
+def _bound_pair(ctx: _Context, A: _Unit, B: _Unit, lines: list) -> bool:
+    """Trim units A and B against each other (G5-G8). Returns True when something changed."""
+    cuts = _find_cuts(ctx, A, B)
+    if not cuts:
+        return False
+    ctx.stats["intersecting_pairs"] += 1
+    ctx.stats["intersections"] += len(cuts)
+    sides = []
+    for side, U in ((0, A), (1, B)):
+        other = [(B.owner[c.fb] if side == 0 else A.owner[c.fa]) for c in cuts]
+        sides.append(_Pieces(ctx, U, cuts, side, other, [ctx.names[o] for o in other]))
+    graphs = [_Graph(ctx, pc) for pc in sides]
+    _flood(ctx, [A, B], sides, graphs, cuts)
+    changed = False
+    for U, pc, gr in zip((A, B), sides, graphs):
+        keep = gr.reached
+        if all(keep) and len(pc.pieces) == len(U.faces):
+            continue
+        changed = True
+        _rebuild(U, pc, keep)
+    for c in cuts:
+        lines.append((c.x0, c.u))
+    return changed
+
+
+class _Graph:
+    """Adjacency of a unit's pieces, with barriers and intersection contacts (G5, G6, G8)."""
+
+    def __init__(self, ctx: _Context, pc: _Pieces):
+        self.ctx = ctx
+        V = np.asarray(pc.V, dtype=float)
+        self.V = V
+        npieces = len(pc.pieces)
+        self.cent = np.array([V[p[0]].mean(axis=0) for p in pc.pieces]).reshape(-1, 3)
+        edge_users: Dict[tuple, List[Tuple[int, int]]] = defaultdict(list)
+        for pi, (ids, labs, srcs, fi) in enumerate(pc.pieces):
+            m = len(ids)
+            for i in range(m):
+                a, b = ids[i], ids[(i + 1) % m]
+                edge_users[(a, b) if a < b else (b, a)].append((pi, i))
+        merge = ctx.merge
+        cuts = pc.cuts
+        self.touch: List[set] = [set() for _ in range(npieces)]
+        self.adj: List[list] = [[] for _ in range(npieces)]
+
+        def on_cut(k, a, b):
+            """Overlap length with S_k and whether the edge lies within S_k."""
+            c = cuts[k]
+            ta, tb = float(V[a] @ c.u), float(V[b] @ c.u)
+            lo, hi = min(ta, tb), max(ta, tb)
+            ov = min(hi, c.t1) - max(lo, c.t0)
+            return ov, (lo >= c.t0 - merge and hi <= c.t1 + merge)
+
+        # contacts of original edges with intersections of their face (G8)
+        for fi, ks in pc.face_cuts.items():
+            for k in ks:
+                c = cuts[k]
+                o = pc.other_owner[k]
+                n, d = ctx.N[o], ctx.D[o]
+                for pi in pc.face_pieces(fi):
+                    ids = pc.pieces[pi][0]
+                    m = len(ids)
+                    for i in range(m):
+                        a, b = ids[i], ids[(i + 1) % m]
+                        if abs(V[a] @ n - d) <= merge and abs(V[b] @ n - d) <= merge:
+                            ov, _ = on_cut(k, a, b)
+                            if ov > merge:
+                                self.touch[pi].add(k)
+        for key, users in edge_users.items():
+            a, b = key
+            mid = 0.5 * (V[a] + V[b])
+            barrier = None
+            for pi, i in users:
+                lab = pc.pieces[pi][1][i]
+                if lab[0] == "k":
+                    ov, within = on_cut(lab[1], a, b)
+                    if ov > merge:
+                        self.touch[pi].add(lab[1])
+                        if within:
+                            barrier = lab[1]
+            if len(users) < 2:
+                continue
+            for x in range(len(users)):
+                for y in range(x + 1, len(users)):
+                    p, q = users[x][0], users[y][0]
+                    if p == q:
+                        continue
+                    bar = barrier if (pc.pieces[p][3] == pc.pieces[q][3]) else None
+                    self.adj[p].append((q, bar, mid))
+                    self.adj[q].append((p, bar, mid))
+        self.reached = [False] * npieces
+        self.dist = [math.inf] * npieces
+        # components (all edges, barriers included) for seeding (G6)
+        parent = list(range(npieces))
+
+        def find(i):
+            while parent[i] != i:
+                parent[i] = parent[parent[i]]
+                i = parent[i]
+            return i
+
+        for p in range(npieces):
+            for q, _, _ in self.adj[p]:
+                rp, rq = find(p), find(q)
+                if rp != rq:
+                    parent[rq] = rp
+        self.comp = [find(p) for p in range(npieces)]
+
+
+def _point_poly_dist(p: np.ndarray, pts: np.ndarray, n: np.ndarray) -> float:
+    """Distance from ``p`` (projected on the polygon's plane) to the convex polygon."""
+    q = p - n * float((p - pts[0]) @ n)
+    E = np.roll(pts, -1, axis=0) - pts
+    c = pts.mean(axis=0)
+    W = np.cross(n, E)
+    sgn = np.sign(np.einsum("ij,ij->i", W, c - pts))
+    sgn[sgn == 0] = 1.0
+    side = np.einsum("ij,ij->i", W * sgn[:, None], q - pts)
+    if (side >= 0).all():
+        return float(np.linalg.norm(p - q))
+    L2 = np.maximum(np.einsum("ij,ij->i", E, E), 1e-300)
+    t = np.clip(np.einsum("ij,ij->i", q - pts, E) / L2, 0.0, 1.0)
+    foot = pts + E * t[:, None]
+    return float(np.linalg.norm(foot - p, axis=1).min())
+
+
+def _seeds(ctx: _Context, U: _Unit, pc: _Pieces, gr: _Graph):
+    """Seed pieces of a unit with their starting distances (G6, G7)."""
+    by_owner: Dict[int, List[int]] = defaultdict(list)
+    for pi, p in enumerate(pc.pieces):
+        by_owner[U.owner[p[3]]].append(pi)
+
+    def piece_of(f):
+        cand = by_owner.get(f)
+        if not cand:
+            return None
+        p = ctx.P[f]
+        n = ctx.N[f]
+        best = min(cand, key=lambda pi: (_point_poly_dist(p, gr.V[pc.pieces[pi][0]], n), pi))
+        return best
+
+    seeds = []
+    for f in U.kernels:
+        pi = piece_of(f)
+        if pi is not None:
+            seeds.append((float(np.linalg.norm(ctx.P[f] - gr.cent[pi])), pi))
+    if not U.loose:
+        seeded = {gr.comp[pi] for _, pi in seeds}
+        kp = ctx.P[U.kernels[0]]
+        comps: Dict[int, set] = defaultdict(set)
+        for pi, p in enumerate(pc.pieces):
+            comps[gr.comp[pi]].add(U.owner[p[3]])
+        for comp in sorted(comps, key=lambda c: min(int(ctx.rank[o]) for o in comps[c])):
+            if comp in seeded:
+                continue
+            owners = sorted(comps[comp], key=lambda o: (round(float(np.linalg.norm(ctx.P[o] - kp)) / ctx.quantum), int(ctx.rank[o])))
+            f = owners[0]
+            cand = [pi for pi in by_owner[f] if gr.comp[pi] == comp]
+            p, n = ctx.P[f], ctx.N[f]
+            pi = min(cand, key=lambda q: (_point_poly_dist(p, gr.V[pc.pieces[q][0]], n), q))
+            seeds.append((float(np.linalg.norm(p - kp) + np.linalg.norm(p - gr.cent[pi])), pi))
+    return seeds
+
+
+def _flood(ctx: _Context, units, sides, graphs, cuts):
+    """The propagation of G6: instantaneous floods inside barrier-bounded regions, fronts
+    at barriers taken in order of geodesic distance."""
+    arrived = [set(), set()]
+    fronts = []
+    q = ctx.quantum
+
+    def flood(u, starts):
+        gr = graphs[u]
+        heap = list(starts)
+        heapq.heapify(heap)
+        while heap:
+            d, pi = heapq.heappop(heap)
+            if gr.reached[pi]:
+                continue
+            gr.reached[pi] = True
+            gr.dist[pi] = d
+            arrived[u].update(gr.touch[pi])
+            c = gr.cent[pi]
+            for qj, bar, mid in gr.adj[pi]:
+                if gr.reached[qj]:
+                    continue
+                dm = d + float(np.linalg.norm(mid - c))
+                if bar is None:
+                    heapq.heappush(heap, (dm + float(np.linalg.norm(gr.cent[qj] - mid)), qj))
+                else:
+                    key = (int(round(dm / q)), tuple(round(x / q) for x in mid.tolist()),
+                           units[u].rank, qj)
+                    heapq.heappush(fronts, (key, u, qj, bar, dm, mid))
+
+    for u in (0, 1):
+        flood(u, _seeds(ctx, units[u], sides[u], graphs[u]))
+    while fronts:
+        _, u, qj, bar, dm, mid = heapq.heappop(fronts)
+        gr = graphs[u]
+        if gr.reached[qj]:
+            continue
+        if bar in arrived[1 - u]:
+            ctx.stats["closed_fronts"] += 1
+            continue  # closed intersection
+        ctx.stats["open_fronts"] += 1
+        flood(u, [(dm + float(np.linalg.norm(gr.cent[qj] - mid)), qj)])
+
+
+def _rebuild(U: _Unit, pc: _Pieces, keep):
+    remap: Dict[int, int] = {}
+    V, faces, owner, src = [], [], [], []
+    for pi, (ids, labs, srcs, fi) in enumerate(pc.pieces):
+        if not keep[pi]:
+            continue
+        f = []
+        for i in ids:
+            j = remap.get(i)
+            if j is None:
+                j = remap[i] = len(V)
+                V.append(pc.V[i])
+            f.append(j)
+        faces.append(f)
+        owner.append(U.owner[fi])
+        src.append(list(srcs))
+    U.set_mesh(V, faces, owner, src)
+
+
+# ------------------------------------------------------------------------------------------
+# assembly of a group's mesh (G9)
+# ------------------------------------------------------------------------------------------
+def _assemble(ctx: _Context, units: List[_Unit], lines) -> Mesh:
+    merge = ctx.merge
+    V_all, faces, owners, srcs = [], [], [], []
+    for U in units:
+        base = len(V_all)
+        V_all.extend(U.V)
+        for f, o, s in zip(U.faces, U.owner, U.src):
+            faces.append([base + i for i in f])
+            owners.append(o)
+            srcs.append(list(s))
+    group_names = sorted({ctx.names[k] for U in units for k in _unit_facetons(U)})
+    if not faces:
+        return Mesh(np.zeros((0, 3)), [], [], empty=tuple(group_names))
+    flat = np.asarray(V_all, dtype=float)
+    lab = clusters(flat, merge)
+    uniq, inverse = np.unique(lab, return_inverse=True)
+    verts = flat[uniq]
+    inv = inverse.tolist()
+    out_f, out_o, out_s = [], [], []
+    for f, o, s in zip(faces, owners, srcs):
+        ids = [inv[i] for i in f]
+        m = len(ids)
+        n_ids, n_s = [], []
+        for k in range(m):
+            if ids[k] == ids[(k + 1) % m]:
+                continue
+            n_ids.append(ids[k]); n_s.append(s[k])
+        if len(set(n_ids)) < 3:
+            continue  # collapsed below the merge tolerance
+        out_f.append(n_ids); out_o.append(o); out_s.append(n_s)
+    _t_junctions(ctx, verts, out_f, out_s, lines)
+    _merge_coplanar(ctx, verts, out_f, out_o, out_s)
+    # canonical order: by owner rank, then by smallest vertex (lexicographic)
+    order = sorted(range(len(out_f)), key=lambda i: (int(ctx.rank[out_o[i]]),
+                                                     tuple(verts[out_f[i]].min(axis=0).tolist())))
+    out_f = [out_f[i] for i in order]
+    out_o = [out_o[i] for i in order]
+    out_s = [out_s[i] for i in order]
+    used = sorted({v for f in out_f for v in f})
+    re = {v: k for k, v in enumerate(used)}
+    verts = verts[used]
+    out_f = [[re[v] for v in f] for f in out_f]
+    _orient(verts, out_f, out_s)
+    names = [ctx.names[o] for o in out_o]
+    present = set(names)
+    box = tuple(fi for fi, s in enumerate(out_s) if BOX_SOURCE in s)
+    empty = tuple(n for n in group_names if n not in present)
+    return Mesh(verts, [tuple(f) for f in out_f], names, box_faces=box,
+                edge_sources=[tuple(s) for s in out_s], empty=empty)
+
+
+def _unit_facetons(U: _Unit):
+    return set(U.members)
+
+
+def _t_junctions(ctx, verts, faces, srcs, lines):
+    """Insert vertices lying inside edges along the intersection lines (G9)."""
+    if not lines:
+        return
+    tol = ctx.merge
+    v2f: Dict[int, List[int]] = defaultdict(list)
+    for fi, f in enumerate(faces):
+        for v in f:
+            v2f[v].append(fi)
+    seen = set()
+    for x0, u in lines:
+        key = (tuple(np.round(u / 1e-9).tolist()), tuple(np.round((x0 - u * (u @ x0)) / tol).tolist()))
+        if key in seen:
+            continue
+        seen.add(key)
+        w = verts - x0
+        t = w @ u
+        off = w - t[:, None] * u
+        on = np.nonzero(np.einsum("ij,ij->i", off, off) <= tol * tol)[0]
+        if len(on) < 3:
+            continue
+        onset = set(on.tolist())
+        tv = {int(v): float(t[v]) for v in on}
+        cand = sorted({fi for v in onset for fi in v2f[v]})
+        for fi in cand:
+            f = faces[fi]
+            m = len(f)
+            new_f, new_s = [], []
+            changed = False
+            for k in range(m):
+                a, b = f[k], f[(k + 1) % m]
+                new_f.append(a); new_s.append(srcs[fi][k])
+                if a in onset and b in onset:
+                    ta, tb = tv[a], tv[b]
+                    lo, hi = min(ta, tb), max(ta, tb)
+                    inner = [(tv[v], v) for v in onset
+                             if v != a and v != b and lo + tol < tv[v] < hi - tol]
+                    if inner:
+                        inner.sort(reverse=ta > tb)
+                        for _, v in inner:
+                            new_f.append(v); new_s.append(srcs[fi][k])
+                        changed = True
+            if changed:
+                faces[fi] = new_f
+                srcs[fi] = new_s
+                for v in new_f:
+                    if fi not in v2f[v]:
+                        v2f[v].append(fi)
+
+
+def _merge_coplanar(ctx, verts, faces, owners, srcs):
+    """Merge two faces of one faceton sharing an edge used by no other face, while the
+    union stays convex (G9). Faces are removed in place (lists shrink)."""
+    while True:
+        edge_users: Dict[tuple, List[int]] = defaultdict(list)
+        for fi, f in enumerate(faces):
+            m = len(f)
+            for k in range(m):
+                a, b = f[k], f[(k + 1) % m]
+                edge_users[(a, b) if a < b else (b, a)].append(fi)
+        merged = False
+        dead = set()
+        for key, users in edge_users.items():
+            if len(users) != 2:
+                continue
+            p, q = users
+            if p == q or p in dead or q in dead or owners[p] != owners[q]:
+                continue
+            res = _union(verts, faces[p], srcs[p], faces[q], srcs[q], ctx.N[owners[p]], ctx.merge)
+            if res is None:
+                continue
+            faces[p], srcs[p] = res
+            dead.add(q)
+            merged = True
+        if not merged:
+            return
+        keep = [i for i in range(len(faces)) if i not in dead]
+        faces[:] = [faces[i] for i in keep]
+        owners[:] = [owners[i] for i in keep]
+        srcs[:] = [srcs[i] for i in keep]
+
+
+def _union(verts, fa, sa, fb, sb, n, tol):
+    """Union of two convex faces that share one chain of edges, if it is convex; else None.
+
+    Both faces are first wound counter-clockwise about ``n``; the union's boundary is a's
+    path from the chain's first vertex round to its last, then b's path back."""
+    def ccw(f, s):
+        P = verts[f]
+        if float(np.cross(P, np.roll(P, -1, axis=0)).sum(axis=0) @ n) < 0:
+            return f[::-1], s[::-1][1:] + s[::-1][:1]
+        return list(f), list(s)
+
+    fa, sa = ccw(fa, sa)
+    fb, sb = ccw(fb, sb)
+    ma, mb = len(fa), len(fb)
+    a_edges = {(fa[i], fa[(i + 1) % ma]) for i in range(ma)}
+    sh = [(fb[(i + 1) % mb], fb[i]) in a_edges for i in range(mb)]
+    starts = [i for i in range(mb) if sh[i] and not sh[i - 1]]
+    if len(starts) != 1 or all(sh):
+        return None
+    s0 = starts[0]
+    e = s0
+    while sh[(e + 1) % mb]:
+        e = (e + 1) % mb
+    first, last = fb[s0], fb[(e + 1) % mb]  # chain runs first -> last on b, last -> first on a
+    pos_a = {v: i for i, v in enumerate(fa)}
+    if first not in pos_a or last not in pos_a:
+        return None
+    out, out_s = [], []
+    i = pos_a[first]
+    while fa[i] != last:
+        out.append(fa[i]); out_s.append(sa[i])
+        i = (i + 1) % ma
+    j = (e + 1) % mb
+    while j != s0:
+        out.append(fb[j]); out_s.append(sb[j])
+        j = (j + 1) % mb
+    if len(out) < 3 or len(set(out)) != len(out):
+        return None
+    P = verts[out]
+    E = np.roll(P, -1, axis=0) - P
+    lens = np.linalg.norm(E, axis=1)
+    turns = np.cross(E, np.roll(E, -1, axis=0)) @ n
+    if (turns < -tol * (lens + np.roll(lens, -1))).any():
+        return None
+    return out, out_s
+
+
+def _orient(verts, faces, srcs):
+    """Consistent winding across manifold edges; closed components outwards."""
+    from collections import deque
+    edge_faces: Dict[tuple, list] = defaultdict(list)
+    for fi, f in enumerate(faces):
+        m = len(f)
+        for k in range(m):
+            a, b = f[k], f[(k + 1) % m]
+            edge_faces[(a, b) if a < b else (b, a)].append((fi, a < b))
+    flip = [None] * len(faces)
+    for seed in range(len(faces)):
+        if flip[seed] is not None:
+            continue
+        flip[seed] = False
+        comp = [seed]
+        queue = deque([seed])
+        closed = True
+        while queue:
+            fi = queue.popleft()
+            f = faces[fi]
+            m = len(f)
+            for k in range(m):
+                a, b = f[k], f[(k + 1) % m]
+                users = edge_faces[(a, b) if a < b else (b, a)]
+                if len(users) != 2 or users[0][0] == users[1][0]:
+                    closed = False
+                    continue
+                g, gdir = users[1] if users[0][0] == fi else users[0]
+                want = not ((a < b) ^ flip[fi])
+                if flip[g] is None:
+                    flip[g] = gdir ^ want
+                    comp.append(g)
+                    queue.append(g)
+        if closed:
+            vol = 0.0
+            for fi in comp:
+                f = faces[fi][::-1] if flip[fi] else faces[fi]
+                P = verts[f]
+                cr = np.cross(P[1:-1] - P[0], P[2:] - P[0])
+                vol += float((cr @ P[0]).sum())
+            if vol < 0:
+                for fi in comp:
+                    flip[fi] = not flip[fi]
+    for fi, fl in enumerate(flip):
+        if fl:
+            faces[fi] = faces[fi][::-1]
+            s = srcs[fi]
+            srcs[fi] = s[::-1][1:] + s[::-1][:1]

@@ -1,0 +1,111 @@
+"""The drag preview: the kernel's mesh drawn straight into Coin, no B-rep.
+
+While a device drags a faceton, building Part shells every frame is far too slow
+(``Part.makeShell`` alone costs ~0.6 ms a face). Instead every frame runs the kernel and
+uploads its mesh into one ``SoCoordinate3`` + ``SoIndexedFaceSet`` (the faces are convex
+polygons, so Coin triangulates them itself) + an ``SoIndexedLineSet`` for open edges; the
+shells are rebuilt once, when the gesture ends. The node lives in the active view's scene
+graph in document coordinates.
+"""
+
+from __future__ import annotations
+
+import time
+
+import numpy as np
+from pivy import coin
+
+from .viewproviders import BOX_FACE, OPEN_EDGE
+
+PREVIEW_FACE = (0.80, 0.86, 0.95)
+PREVIEW_EDGE = (0.15, 0.25, 0.45)
+
+
+def model_mesh(model):
+    """The kernel's mesh of ``model``'s tree, in document coordinates -- the same function
+    the model's ``execute`` uses, so the preview is what the shells become."""
+    from ..objects import group
+    return group.bound_tree(group.tree_of(model), model.Proxy.ground(model))
+
+
+class MeshPreview:
+    """A Coin mesh for the drag preview. ``show(mesh)`` uploads; ``remove()`` detaches."""
+
+    def __init__(self, view=None):
+        import FreeCADGui
+        self.view = view or FreeCADGui.ActiveDocument.ActiveView
+        self.root = coin.SoSeparator()
+        self.root.setName("FacetonDragPreview")
+        mat = coin.SoMaterial()
+        mat.diffuseColor = PREVIEW_FACE
+        mat.transparency = 0.15
+        hints = coin.SoShapeHints()
+        hints.vertexOrdering = coin.SoShapeHints.UNKNOWN_ORDERING
+        hints.faceType = coin.SoShapeHints.CONVEX
+        self.coords = coin.SoCoordinate3()
+        self.faces = coin.SoIndexedFaceSet()
+        self.box_sep = coin.SoSeparator()
+        bmat = coin.SoMaterial()
+        bmat.diffuseColor = BOX_FACE
+        bmat.transparency = 0.4
+        off = coin.SoPolygonOffset()
+        off.factor = -1.0
+        self.box_faces = coin.SoIndexedFaceSet()
+        for n in (bmat, off, self.box_faces):
+            self.box_sep.addChild(n)
+        lines = coin.SoSeparator()
+        lcol = coin.SoBaseColor()
+        lcol.rgb = PREVIEW_EDGE
+        lstyle = coin.SoDrawStyle()
+        lstyle.lineWidth = 1
+        self.edges = coin.SoIndexedLineSet()
+        ocol = coin.SoBaseColor()
+        ocol.rgb = OPEN_EDGE
+        ostyle = coin.SoDrawStyle()
+        ostyle.lineWidth = 5
+        self.open_edges = coin.SoIndexedLineSet()
+        for n in (lcol, lstyle, self.edges, ocol, ostyle, self.open_edges):
+            lines.addChild(n)
+        for n in (hints, self.coords, mat, self.faces, self.box_sep, lines):
+            self.root.addChild(n)
+        self.view.getSceneGraph().addChild(self.root)
+        self.attached = True
+        self.last_upload_ms = 0.0
+
+    def show(self, mesh) -> float:
+        """Upload ``mesh`` (a ``bounding.Mesh`` in document coordinates); returns the
+        upload time in ms (Python -> Coin fields, not the redraw)."""
+        t0 = time.perf_counter()
+        v = np.asarray(mesh.vertices, dtype=float)
+        n = len(v)
+        self.coords.point.setNum(n)
+        if n:
+            self.coords.point.setValues(0, n, v.tolist())
+        face_idx, edge_idx = [], []
+        box = set(mesh.box_faces)
+        box_idx = []
+        for fi, f in enumerate(mesh.faces):
+            target = box_idx if fi in box else face_idx
+            target.extend(f)
+            target.append(-1)
+        for (a, b) in mesh.edges:
+            edge_idx.extend((a, b, -1))
+        open_idx = np.column_stack([mesh.open_edges,
+                                    np.full(len(mesh.open_edges), -1)]).ravel().tolist() \
+            if len(mesh.open_edges) else []
+        for field, idx in ((self.faces.coordIndex, face_idx), (self.box_faces.coordIndex, box_idx),
+                           (self.edges.coordIndex, edge_idx),
+                           (self.open_edges.coordIndex, open_idx)):
+            field.setNum(len(idx))
+            if idx:
+                field.setValues(0, len(idx), idx)
+        self.last_upload_ms = (time.perf_counter() - t0) * 1000.0
+        return self.last_upload_ms
+
+    def remove(self):
+        if self.attached:
+            try:
+                self.view.getSceneGraph().removeChild(self.root)
+            except Exception:   # the view was closed meanwhile
+                pass
+            self.attached = False

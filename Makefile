@@ -9,7 +9,7 @@ setup:
 	@bash scripts/setup.sh
 
 run: setup
-	@bin/faceton bound $(SCENE)
+	@bin/faceton build examples/figure2_house.json --out $(OUT)
 
 test: setup
 	@bash scripts/test.sh

@@ -131,7 +131,7 @@ def build_one(scene_path: str, out_dir: str, ifc_type: str, png: bool = True) ->
     """
     FreeCAD = import_freecad()
     from .bounding.scene import load_scene
-    from . import bim, docio, preview, shapes
+    from . import bim, docio, render, shapes
     from .objects.group import mesh_of
 
     timings: Dict[str, float] = {}
@@ -188,7 +188,7 @@ def build_one(scene_path: str, out_dir: str, ifc_type: str, png: bool = True) ->
             doc.saveAs(os.path.join(stage, files["fcstd"]))
             t = lap("fcstd", t)
         if png:
-            preview.render(mesh, os.path.join(stage, f"{stem}.png"), ground=scene.ground,
+            render.render(mesh, os.path.join(stage, f"{stem}.png"), ground=scene.ground,
                            points=[f.point for f in scene.facetons])
             files["png"] = f"{stem}.png"
             t = lap("png", t)
@@ -214,7 +214,10 @@ def make_report(scene_path, scene, mesh, labels, timings, files, solids, ifc_typ
         entry = per.setdefault(name, {"area": 0.0, "faces": 0})
         entry["area"] += mesh.face_area(fi)
         entry["faces"] += 1
-    shells = [{"closed": s.closed, "faces": len(s.faces), "volume": s.volume} for s in mesh.shells]
+    from .shapes import shell_components
+
+    shells = [{"closed": s.closed, "faces": len(s.faces), "volume": s.volume}
+              for s in shell_components(mesh)]
     return {
         "scene": os.path.basename(scene_path),
         "units": "mm",

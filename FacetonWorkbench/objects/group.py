@@ -132,8 +132,9 @@ class FacetonGroup:
         obj.FaceFacetons = built.owners
         obj.OpenEdges = int(len(mesh.open_edges))
         obj.BoxFaces = int(len(mesh.box_faces))
-        obj.Closed = bool(mesh.shells) and all(s.closed for s in mesh.shells)
-        obj.Volume = float(sum(s.volume for s in mesh.shells if s.closed))
+        shells = shapes.shell_components(mesh)
+        obj.Closed = bool(shells) and all(s.closed for s in shells)
+        obj.Volume = float(sum(s.volume for s in shells if s.closed))
 
     def onChanged(self, obj, prop):
         pass

@@ -122,3 +122,27 @@ class TestShapes(unittest.TestCase):
         self.assertEqual(len(built.shape.Faces), 0)
         self.assertEqual(built.owners, [])
         self.assertRaises(shapes.OpenShellError, shapes.mesh_to_solids, Mesh(np.zeros((0, 3)), [], []))
+
+
+class TestShellComponents(unittest.TestCase):
+    def test_matches_mesh_shells(self):
+        v1, f1 = prism(7)
+        v2, f2 = prism(4, dx=5000.0, base=len(v1))
+        meshes = [
+            Mesh(np.vstack([v1, v2]), f1 + f2, ["a"] * len(f1) + ["b"] * len(f2)),
+            Mesh(v1, f1[1:], ["x"] * (len(f1) - 1)),  # open
+            Mesh(v1, f1, ["x"] * len(f1)),
+        ]
+        for name in ("box_house.json", "l_house.json", "figure2_house.json"):
+            scene = load_scene(os.path.join(fapp_util.EXAMPLES, name))
+            meshes.append(bound(scene.facetons, ground=scene.ground))
+        for mesh in meshes:
+            fast = shapes.shell_components(mesh)
+            slow = mesh.shells
+            self.assertEqual([s.faces for s in fast], [s.faces for s in slow])
+            self.assertEqual([s.closed for s in fast], [s.closed for s in slow])
+            for a, b in zip(fast, slow):
+                if b.volume is None:
+                    self.assertIsNone(a.volume)
+                else:
+                    self.assertAlmostEqual(a.volume, b.volume, delta=1e-9 * abs(b.volume))

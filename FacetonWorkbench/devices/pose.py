@@ -16,7 +16,7 @@ faster than building numpy arrays for them.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from typing import NamedTuple
 
 Vec3 = tuple  # (x, y, z)
 Quat = tuple  # (w, x, y, z)
@@ -25,12 +25,12 @@ IDENTITY: Quat = (1.0, 0.0, 0.0, 0.0)
 ORIGIN: Vec3 = (0.0, 0.0, 0.0)
 
 
-@dataclass(frozen=True)
-class Pose:
+class Pose(NamedTuple):
     """A 6-DoF pose: ``position`` in mm, ``rotation`` as a unit quaternion (w, x, y, z).
 
     ``buttons`` is the device's button bitmask at the time of the sample (bit i set while
-    button i is held), ``source`` the name of the source that produced it.
+    button i is held), ``source`` the name of the source that produced it. A named tuple:
+    immutable, compared by value, and cheap to make (a reader makes one per sample).
     """
 
     position: Vec3 = ORIGIN
@@ -40,10 +40,7 @@ class Pose:
     source: str = ""
 
     def replace(self, **changes) -> "Pose":
-        d = dict(position=self.position, rotation=self.rotation, timestamp=self.timestamp,
-                 buttons=self.buttons, source=self.source)
-        d.update(changes)
-        return Pose(**d)
+        return self._replace(**changes)
 
     def matrix(self):
         """The pose as a row-major 4x4 matrix (nested tuples), translation in the last column."""
@@ -59,8 +56,7 @@ class Pose:
         return rotate(self.rotation, (0.0, 0.0, 1.0))
 
 
-@dataclass(frozen=True)
-class ButtonEvent:
+class ButtonEvent(NamedTuple):
     """A button changed state. ``button`` counts from 0; ``action`` is what the stream's
     button map made of it (``"grab"``, ``"release"``, ``"place"``, ``"hold"``, ``"toggle"``
     or ``""`` when the button is not mapped)."""

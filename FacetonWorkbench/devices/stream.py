@@ -8,11 +8,13 @@ it; it either emits a queued signal from the callback or, simpler, passes no cal
 polls ``latest()`` / ``poll()`` / ``events()`` from a ``QTimer`` on the main thread. All three
 are thread-safe and never block for more than a lock held for a few assignments.
 
-Rate. The dispatcher waits for a new sample, then delivers it at once if the last delivery
-was at least ``1 / rate_hz`` ago, else waits for the rest of that period and delivers the
-newest sample at that time. Samples that were overtaken are never delivered (no stale
-queue), so latency is one wake-up when the device is slower than ``rate_hz`` and at most one
-period when it is faster.
+Rate. A token bucket: on average at most ``rate_hz`` deliveries a second, at most ``BURST``
+(2) back to back. The dispatcher waits for a new sample and delivers it at once while a
+token is left, else waits until one is and then delivers the newest sample of that moment.
+Samples that were overtaken are never delivered (no stale queue). So a device slower than
+``rate_hz`` is passed through with one thread wake-up of latency even when its samples
+jitter (a 50 Hz tracker behind a 60 Hz stream), and a faster one is thinned to ``rate_hz``,
+each delivered pose at most one period old.
 
 Processing order per delivery: smoothing (optional, on device poses) -> clutch (optional:
 device pose -> object pose) -> callback. Button events are never dropped by the rate
@@ -38,6 +40,8 @@ from .pose import IDENTITY, ButtonEvent, Pose, qconj, qmul, qnormalize, rotate
 from .source import RateMeter, Source, Status
 
 MAX_EVENTS = 256
+#: Deliveries the rate limit lets through back to back (token bucket capacity).
+BURST = 2.0
 
 #: Actions a button can be mapped to.
 ACTIONS = ("grab", "release", "toggle", "hold", "place")
@@ -301,7 +305,7 @@ class PoseStream:
                         clutch.toggle()
                 elif action == "hold":
                     clutch.release()
-            ev = replace(ev, action=action)
+            ev = ev._replace(action=action)
             self._out_events.append(ev)
             if self.event_callback is not None:
                 try:
@@ -316,7 +320,8 @@ class PoseStream:
 
     def _run(self) -> None:
         wake, stop = self._wake, self._stop
-        last_delivery = -1e9
+        rate = 1.0 / self.period
+        tokens, t_tokens = BURST, time.monotonic()
         while not stop.is_set():
             if not wake.wait(0.5):
                 continue
@@ -326,11 +331,18 @@ class PoseStream:
             self._handle_events()
             if self._incoming is None:
                 continue
-            wait = last_delivery + self.period - time.monotonic()
-            if wait > 0:
-                if stop.wait(wait):
+            # token bucket: rate_hz on average, at most BURST back to back
+            now = time.monotonic()
+            tokens = min(BURST, tokens + (now - t_tokens) * rate)
+            t_tokens = now
+            if tokens < 1.0:
+                if stop.wait((1.0 - tokens) / rate):
                     break
+                now = time.monotonic()
+                tokens = min(BURST, tokens + (now - t_tokens) * rate)
+                t_tokens = now
                 self._handle_events()     # events that came while we waited go first
+            tokens -= 1.0
             with self._in_lock:
                 pose, self._incoming = self._incoming, None
             if pose is None:
@@ -341,12 +353,11 @@ class PoseStream:
                 pose = self.clutch.update(pose)
                 if pose is None:           # released: the object does not move
                     continue
-            last_delivery = time.monotonic()
             with self._lock:
                 self._latest = pose
                 self._latest_seq += 1
                 self._delivered += 1
-                self._rate.tick(last_delivery)
+                self._rate.tick(time.monotonic())
             if self.callback is not None:
                 try:
                     self.callback(pose)

@@ -5,6 +5,7 @@ import math
 import struct
 
 import pytest
+from hypothesis import given, settings, strategies as st
 
 from FacetonWorkbench.devices.errors import ConfigError, FormatError
 from FacetonWorkbench.devices.formats import (DATAGRAM_FORMATS, LINE_FORMATS, Decoder,
@@ -53,7 +54,9 @@ def test_format_pose_line_round_trip():
     ("POSE 1 2 3 1 0 0", "needs 7 numbers"),
     ("QUAT 1 0 0 0 0", "needs 4 numbers"),
     ("POSE 1 2 3 2 0 0 0", "norm 2"),
-    ("POSE nan 2 3 1 0 0 0", "not a pose line"),
+    ("POSE nan 2 3 1 0 0 0", "x is nan"),
+    ("POSE 1 2 3 1 0 0 zero", "field .zero. is not a number"),
+    ("QUAT 1 0 0 0 B-1", "button mask"),
     ("POS 1 2 3 1 0 0 0", "not a pose line"),
     ("2 3 1 0 0 0", "not a pose line"),
     ("QUAT 0 0 0 0", "norm 0"),
@@ -224,3 +227,32 @@ def test_framer_drops_overlong_runs_once_and_resyncs():
     assert [o for o in out if o[1]] and len([o for o in out if o[1]]) == 1
     assert out[-1] == (b"QUAT 1 0 0 0", False)
     assert len(f._buf) == 0
+
+
+@settings(max_examples=300, deadline=None)
+@given(st.text(alphabet=st.characters(min_codepoint=32, max_codepoint=126), max_size=200))
+def test_checksum_is_the_xor_of_the_bytes(text):
+    x = 0
+    for b in text.encode("ascii"):
+        x ^= b
+    assert nmea_checksum(text) == f"{x:02X}"
+
+
+@settings(max_examples=300, deadline=None)
+@given(st.text(max_size=120))
+def test_line_parsers_never_raise_anything_but_format_error(text):
+    for parse in (parse_pose_line, make_fastrak_parser(1), parse_bno055_line, parse_razor_line):
+        try:
+            parse(text, "fuzz")
+        except FormatError:
+            pass
+
+
+@settings(max_examples=300, deadline=None)
+@given(st.one_of(st.binary(max_size=200), st.just(b"[" * 8000), st.just(b'{"q":' + b"[" * 5000)))
+def test_datagram_parsers_never_raise_anything_but_format_error(data):
+    for parse in (parse_json_datagram, parse_matrix_datagram, parse_matrixf_datagram):
+        try:
+            parse(data, "fuzz")
+        except FormatError:
+            pass

@@ -36,45 +36,65 @@ def _source(label, names):
 
 
 def assemble(setup, polys, labels) -> Mesh:
+    """:func:`assemble_arrays` for polygons given as Python lists."""
+    width = max([len(p) for p in polys] + [3])
+    V = np.zeros((setup.n, width, 3))
+    L = np.zeros((setup.n, width), dtype=np.int64)
+    cnt = np.zeros(setup.n, dtype=np.int64)
+    for i, (p, l) in enumerate(zip(polys, labels)):
+        if len(p) >= 3:
+            V[i, :len(p)] = p
+            L[i, :len(p)] = l
+            cnt[i] = len(p)
+    return assemble_arrays(setup, V, cnt, L)
+
+
+def assemble_arrays(setup, V, cnt, L) -> Mesh:
+    """Build the mesh from padded polygons: vertices ``V`` (n, w, 3), counts, edge labels."""
     names = setup.names
-    order = sorted(range(setup.n), key=lambda i: int(setup.rank[i]))
-    faces_src = []
-    empty = []
-    for i in order:
-        poly = polys[i]
-        nx, ny, nz = setup.N[i]
-        if len(poly) < 3 or abs(P.area(poly, nx, ny, nz)) <= setup.merge * _perimeter(poly):
-            empty.append(names[i])
-            continue
-        faces_src.append(i)
-    if not faces_src:
+    n, width = cnt.shape[0], V.shape[1]
+    idx = np.arange(width)[None, :]
+    valid = idx < cnt[:, None]
+    nxt = np.where(idx + 1 < cnt[:, None], idx + 1, 0)
+    Vn = np.take_along_axis(V, nxt[:, :, None], axis=1)
+    area = 0.5 * np.abs(np.einsum("kc,kc->k", np.where(valid[:, :, None], np.cross(V, Vn), 0.0)
+                                  .sum(axis=1), setup.N))
+    perimeter = np.where(valid, np.linalg.norm(Vn - V, axis=2), 0.0).sum(axis=1)
+    good = (cnt >= 3) & (area > setup.merge * perimeter)
+    empty = [names[i] for i in np.nonzero(~good)[0].tolist()]
+    rows = np.nonzero(good)[0]
+    rows = rows[np.argsort(setup.rank[rows], kind="stable")]
+    if len(rows) == 0:
         return Mesh(np.zeros((0, 3)), [], [], empty=tuple(sorted(empty)))
 
     # 1-2. fuse vertices
-    counts = [len(polys[i]) for i in faces_src]
-    flat = np.array([v for i in faces_src for v in polys[i]], dtype=float)
+    vmask = valid[rows]
+    flat = V[rows][vmask]
     lab = clusters(flat, setup.merge)
     uniq, inverse = np.unique(lab, return_inverse=True)
     verts = flat[uniq]
-    inv = inverse.tolist()
+    ids = np.full((len(rows), width), -1, dtype=np.int64)
+    ids[vmask] = inverse
+    rc = cnt[rows]
+    nid = np.take_along_axis(ids, nxt[rows], axis=1)
+    collapsed = ((ids == nid) & vmask).any(axis=1)
+    ids_l = ids.tolist()
+    labs_l = L[rows].tolist()
     faces, flabels, owners_idx = [], [], []
-    pos = 0
-    for i, m in zip(faces_src, counts):
-        ids = inv[pos:pos + m]
-        labs = list(labels[i])
-        pos += m
-        # drop collapsed edges (consecutive equal ids)
-        out_ids, out_labs = [], []
-        for k in range(m):
-            if ids[k] == ids[(k + 1) % m]:
-                continue
-            out_ids.append(ids[k])
-            out_labs.append(labs[k])
-        if len(out_ids) == m and len(set(out_ids)) == m:
-            loops = [(out_ids, out_labs)]  # untouched by fusion: width checked above
-        else:
-            loops = [lp for lp in _split_pinched(out_ids, out_labs)
-                     if _wide(verts, lp[0], setup.N[i], setup.merge)]
+    for k, i in enumerate(rows.tolist()):
+        m = int(rc[k])
+        f = ids_l[k][:m]
+        labs = labs_l[k][:m]
+        if not collapsed[k] and len(set(f)) == m:
+            faces.append(f)  # untouched by fusion: width checked above
+            flabels.append(labs)
+            owners_idx.append(i)
+            continue
+        # drop collapsed edges (consecutive equal ids), split pinched loops, drop slivers
+        out_ids = [f[j] for j in range(m) if f[j] != f[j + 1 - m]]
+        out_labs = [labs[j] for j in range(m) if f[j] != f[j + 1 - m]]
+        loops = [lp for lp in _split_pinched(out_ids, out_labs)
+                 if _wide(verts, lp[0], setup.N[i], setup.merge)]
         if not loops:
             empty.append(names[i])
         for ids_, labs_ in loops:
@@ -105,12 +125,6 @@ def _split_pinched(ids, labs):
             return _split_pinched(*inner) + _split_pinched(*outer)
         seen[v] = k
     return [(ids, labs)] if len(ids) >= 3 else []
-
-
-def _perimeter(poly):
-    m = len(poly)
-    return sum(((poly[k][0] - poly[k + 1 - m][0]) ** 2 + (poly[k][1] - poly[k + 1 - m][1]) ** 2
-                + (poly[k][2] - poly[k + 1 - m][2]) ** 2) ** 0.5 for k in range(m))
 
 
 def _wide(verts, ids, normal, merge):

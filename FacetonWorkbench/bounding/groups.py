@@ -98,6 +98,46 @@ BOX_SOURCE = ""
 GROUND_SOURCE = "ground"
 
 
+
+# -- small-vector helpers (pure Python: the polygons have 3 to ~12 vertices, and per-call
+# numpy overhead would dominate)
+def _dot(a, b):
+    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+
+
+def _sub(a, b):
+    return (a[0] - b[0], a[1] - b[1], a[2] - b[2])
+
+
+def _cross(a, b):
+    return (a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0])
+
+
+def _norm(a):
+    return math.sqrt(a[0] * a[0] + a[1] * a[1] + a[2] * a[2])
+
+
+def _centroid(pts):
+    m = len(pts)
+    return (sum(p[0] for p in pts) / m, sum(p[1] for p in pts) / m, sum(p[2] for p in pts) / m)
+
+
+def _inward(pts, n):
+    """Per edge k of a convex polygon: (p_k, unit in-plane normal pointing inside)."""
+    c = _centroid(pts)
+    m = len(pts)
+    out = []
+    for k in range(m):
+        p, q = pts[k], pts[(k + 1) % m]
+        w = _cross(n, _sub(q, p))
+        ln = _norm(w)
+        if ln == 0.0:
+            continue
+        if _dot(w, _sub(c, p)) < 0:
+            ln = -ln
+        out.append((p, (w[0] / ln, w[1] / ln, w[2] / ln)))
+    return out
+
 # ------------------------------------------------------------------------------------------
 # the tree
 # ------------------------------------------------------------------------------------------
@@ -418,12 +458,16 @@ def _bound_node(ctx: _Context, g: Group) -> Mesh:
 class _Cut:
     """The intersection S of face ``fa`` of unit A with face ``fb`` of unit B."""
 
-    __slots__ = ("fa", "fb", "x0", "u", "t0", "t1", "key")
+    __slots__ = ("fa", "fb", "x0", "u", "t0", "t1", "key", "A", "B", "ut")
 
     def __init__(self, fa, fb, x0, u, t0, t1):
         self.fa, self.fb, self.x0, self.u, self.t0, self.t1 = fa, fb, x0, u, t0, t1
-        mid = x0 + u * (0.5 * (t0 + t1) - float(u @ x0))
+        base = float(u @ x0)
+        mid = x0 + u * (0.5 * (t0 + t1) - base)
         self.key = tuple(mid.tolist())
+        self.A = tuple((x0 + u * (t0 - base)).tolist())
+        self.B = tuple((x0 + u * (t1 - base)).tolist())
+        self.ut = tuple(u.tolist())
 
 
 def _chord(pts: np.ndarray, s: np.ndarray, u: np.ndarray, eps: float):
@@ -531,18 +575,19 @@ class _Pieces:
         n = ctx.N[other_owner]
         d = ctx.D[other_owner]
         eps = ctx.eps
-        A = c.x0 + c.u * (c.t0 - float(c.u @ c.x0))
-        B = c.x0 + c.u * (c.t1 - float(c.u @ c.x0))
-        fn = ctx.N[self.U.owner[fi]]
+        A, B = c.A, c.B
+        fn = tuple(ctx.N[self.U.owner[fi]].tolist())
+        n = tuple(n.tolist())
+        d = float(d)
         out = []
         for pi in by_face[fi]:
             ids, labs, srcs, _ = self.pieces[pi]
-            pts = np.asarray([self.V[i] for i in ids])
-            s = pts @ n - d
-            if s.max() <= eps or s.min() >= -eps or not _enters(pts, fn, A, B, ctx.merge):
+            pts = [self.V[i] for i in ids]
+            s = [_dot(v, n) - d for v in pts]
+            if max(s) <= eps or min(s) >= -eps or not _enters(pts, fn, A, B, ctx.merge):
                 out.append(pi)
                 continue
-            pos, neg = self._split(ids, labs, srcs, s.tolist(), n, d, k, self.cut_src[k])
+            pos, neg = self._split(ids, labs, srcs, s, n, d, k, self.cut_src[k])
             self.pieces[pi] = [pos[0], pos[1], pos[2], fi]
             out.append(pi)
             self.pieces.append([neg[0], neg[1], neg[2], fi])
@@ -638,22 +683,14 @@ class _Pieces:
             piece[0], piece[1], piece[2] = n_ids, n_labs, n_src
 
 
-def _enters(pts: np.ndarray, normal: np.ndarray, A: np.ndarray, B: np.ndarray, merge: float) -> bool:
+def _enters(pts, normal, A, B, merge) -> bool:
     """True when the segment AB runs through the interior of the convex polygon ``pts``
-    over more than ``merge`` (clipped against every edge's inward half-plane)."""
-    c = pts.mean(axis=0)
-    E = np.roll(pts, -1, axis=0) - pts
-    W = np.cross(normal, E)
-    # orient each edge normal towards the centroid
-    sgn = np.sign(np.einsum("ij,ij->i", W, c - pts))
-    sgn[sgn == 0] = 1.0
-    W = W * sgn[:, None]
-    W /= np.maximum(np.linalg.norm(W, axis=1, keepdims=True), 1e-300)
-    fa = np.einsum("ij,ij->i", W, A - pts)
-    fb = np.einsum("ij,ij->i", W, B - pts)
+    over more than ``merge`` (clipped against every edge's inward half-plane, shrunk by
+    ``merge`` so that a segment along the boundary does not count)."""
     t0, t1 = 0.0, 1.0
-    for x, y in zip(fa.tolist(), fb.tolist()):
-        # keep the part with value > merge (strictly inside)
+    for p, w in _inward(pts, normal):
+        x = _dot(w, _sub(A, p))
+        y = _dot(w, _sub(B, p))
         if x <= merge and y <= merge:
             return False
         if x < merge:
@@ -662,7 +699,7 @@ def _enters(pts: np.ndarray, normal: np.ndarray, A: np.ndarray, B: np.ndarray, m
             t1 = min(t1, (merge - x) / (y - x))
         if t1 <= t0:
             return False
-    return (t1 - t0) * float(np.linalg.norm(B - A)) > merge
+    return (t1 - t0) * _norm(_sub(B, A)) > merge
 
 
 def _bound_pair(ctx: _Context, A: _Unit, B: _Unit, lines: list) -> bool:
@@ -774,21 +811,22 @@ class _Graph:
         self.comp = [find(p) for p in range(npieces)]
 
 
-def _point_poly_dist(p: np.ndarray, pts: np.ndarray, n: np.ndarray) -> float:
-    """Distance from ``p`` (projected on the polygon's plane) to the convex polygon."""
-    q = p - n * float((p - pts[0]) @ n)
-    E = np.roll(pts, -1, axis=0) - pts
-    c = pts.mean(axis=0)
-    W = np.cross(n, E)
-    sgn = np.sign(np.einsum("ij,ij->i", W, c - pts))
-    sgn[sgn == 0] = 1.0
-    side = np.einsum("ij,ij->i", W * sgn[:, None], q - pts)
-    if (side >= 0).all():
-        return float(np.linalg.norm(p - q))
-    L2 = np.maximum(np.einsum("ij,ij->i", E, E), 1e-300)
-    t = np.clip(np.einsum("ij,ij->i", q - pts, E) / L2, 0.0, 1.0)
-    foot = pts + E * t[:, None]
-    return float(np.linalg.norm(foot - p, axis=1).min())
+def _point_poly_dist(p, pts, n) -> float:
+    """Distance from ``p`` to the convex polygon ``pts`` (in the plane with normal ``n``)."""
+    h = _dot(_sub(p, pts[0]), n)
+    q = (p[0] - n[0] * h, p[1] - n[1] * h, p[2] - n[2] * h)
+    if all(_dot(w, _sub(q, a)) >= 0 for a, w in _inward(pts, n)):
+        return abs(h)
+    best = math.inf
+    m = len(pts)
+    for k in range(m):
+        a, b = pts[k], pts[(k + 1) % m]
+        e = _sub(b, a)
+        L2 = _dot(e, e)
+        t = 0.0 if L2 == 0 else min(1.0, max(0.0, _dot(_sub(q, a), e) / L2))
+        f = (a[0] + e[0] * t, a[1] + e[1] * t, a[2] + e[2] * t)
+        best = min(best, _norm(_sub(f, p)))
+    return best
 
 
 def _seeds(ctx: _Context, U: _Unit, pc: _Pieces, gr: _Graph):
@@ -1003,6 +1041,8 @@ def _t_junctions(ctx, verts, faces, srcs, lines):
 def _merge_coplanar(ctx, verts, faces, owners, srcs):
     """Merge two faces of one faceton sharing an edge used by no other face, while the
     union stays convex (G9). Faces are removed in place (lists shrink)."""
+    vt = [tuple(v) for v in verts.tolist()]
+    nrm = {o: tuple(ctx.N[o].tolist()) for o in set(owners)}
     while True:
         edge_users: Dict[tuple, List[int]] = defaultdict(list)
         for fi, f in enumerate(faces):
@@ -1018,7 +1058,7 @@ def _merge_coplanar(ctx, verts, faces, owners, srcs):
             p, q = users
             if p == q or p in dead or q in dead or owners[p] != owners[q]:
                 continue
-            res = _union(verts, faces[p], srcs[p], faces[q], srcs[q], ctx.N[owners[p]], ctx.merge)
+            res = _union(vt, faces[p], srcs[p], faces[q], srcs[q], nrm[owners[p]], ctx.merge)
             if res is None:
                 continue
             faces[p], srcs[p] = res
@@ -1038,8 +1078,13 @@ def _union(verts, fa, sa, fb, sb, n, tol):
     Both faces are first wound counter-clockwise about ``n``; the union's boundary is a's
     path from the chain's first vertex round to its last, then b's path back."""
     def ccw(f, s):
-        P = verts[f]
-        if float(np.cross(P, np.roll(P, -1, axis=0)).sum(axis=0) @ n) < 0:
+        P = [verts[i] for i in f]
+        m = len(P)
+        acc = (0.0, 0.0, 0.0)
+        for k in range(m):
+            c = _cross(P[k], P[(k + 1) % m])
+            acc = (acc[0] + c[0], acc[1] + c[1], acc[2] + c[2])
+        if _dot(acc, n) < 0:
             return f[::-1], s[::-1][1:] + s[::-1][:1]
         return list(f), list(s)
 
@@ -1070,12 +1115,14 @@ def _union(verts, fa, sa, fb, sb, n, tol):
         j = (j + 1) % mb
     if len(out) < 3 or len(set(out)) != len(out):
         return None
-    P = verts[out]
-    E = np.roll(P, -1, axis=0) - P
-    lens = np.linalg.norm(E, axis=1)
-    turns = np.cross(E, np.roll(E, -1, axis=0)) @ n
-    if (turns < -tol * (lens + np.roll(lens, -1))).any():
-        return None
+    P = [verts[i] for i in out]
+    m = len(P)
+    E = [_sub(P[(k + 1) % m], P[k]) for k in range(m)]
+    L = [_norm(e) for e in E]
+    for k in range(m):
+        j = (k + 1) % m
+        if _dot(_cross(E[k], E[j]), n) < -tol * (L[k] + L[j]):
+            return None
     return out, out_s
 
 

@@ -53,7 +53,7 @@ from typing import List, Sequence
 import numpy as np
 
 from . import polygon as P
-from .assemble import assemble
+from .assemble import assemble, assemble_arrays
 from .faceton import Faceton
 from .mesh import Mesh
 from .spatial import neighbours
@@ -146,22 +146,30 @@ def _clip_all(V, cnt, lab, n, d, new_label, eps, s=None):
     sb = np.take_along_axis(s, nxt, axis=1)
     inside = valid & (s >= -eps)
     crossing = valid & (((s > eps) & (sb < -eps)) | ((s < -eps) & (sb > eps)))
-    Vb = np.take_along_axis(V, nxt[:, :, None], axis=1)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        w = np.where(crossing, s / (s - sb), 0.0)
-    X = V + (Vb - V) * w[:, :, None]
-    # candidates: slot 2k = vertex k (if inside), slot 2k+1 = crossing point on edge k
-    pts = np.stack([V, X], axis=2).reshape(k, 2 * cap, 3)
-    lab_v = np.where((sb >= -eps) | (s > eps), lab, new_label)
-    lab_x = np.where(s > eps, new_label, lab)
-    labs = np.stack([lab_v, lab_x], axis=2).reshape(k, 2 * cap)
-    keep = np.stack([inside, crossing], axis=2).reshape(k, 2 * cap)
-    order = np.argsort(~keep, axis=1, kind="stable")
-    pts = np.take_along_axis(pts, order[:, :, None], axis=1)
-    labs = np.take_along_axis(labs, order, axis=1)
-    new_cnt = keep.sum(axis=1)
+    # output slots: vertex k (if inside), then the crossing point on edge k (if any)
+    c_in = inside.view(np.int8)
+    c_x = crossing.view(np.int8)
+    step = c_in + c_x
+    before = np.cumsum(step, axis=1, dtype=np.int64) - step
+    new_cnt = before[:, -1] + step[:, -1]
     width = max(int(new_cnt.max(initial=0)), 1)
-    return pts[:, :width].copy(), new_cnt, labs[:, :width].copy()
+    out = np.zeros((k, width, 3))
+    labs = np.zeros((k, width), dtype=np.int64)
+    ri, ci = np.nonzero(inside)
+    pv = before[ri, ci]
+    out[ri, pv] = V[ri, ci]
+    lab_v = np.where((sb >= -eps) | (s > eps), lab, new_label)
+    labs[ri, pv] = lab_v[ri, ci]
+    rx, cx = np.nonzero(crossing)
+    if len(rx):
+        px = before[rx, cx] + c_in[rx, cx]
+        sa, sbb = s[rx, cx], sb[rx, cx]
+        w = (sa / (sa - sbb))[:, None]
+        A = V[rx, cx]
+        out[rx, px] = A + (V[rx, nxt[rx, cx]] - A) * w
+        lab_x = np.where(s > eps, new_label, lab)
+        labs[rx, px] = lab_x[rx, cx]
+    return out, new_cnt, labs
 
 
 def initial_arrays(setup: Setup):
@@ -429,6 +437,61 @@ class State:
             self.r[rr] = np.where(c >= 3, np.sqrt(dist.max(axis=1)), 0.0)
 
 
+class ListState(State):
+    """The same loop on plain Python lists, for small scenes: below a few hundred pairs,
+    numpy's per-call overhead costs more than the arithmetic it would vectorise."""
+
+    def __init__(self, setup: Setup, polys, labels):
+        self.s = setup
+        self.pts = [tuple(p) for p in setup.P.tolist()]
+        self.nrm = [tuple(v) for v in setup.N.tolist()]
+        self.off = setup.D.tolist()
+        self._polys = [list(p) for p in polys]
+        self._labels = [list(l) for l in labels]
+        self.cnt = [len(p) for p in self._polys]
+        self.r = [P.radius(p, self.pts[i]) if p else 0.0 for i, p in enumerate(self._polys)]
+
+    def poly(self, i):
+        return self._polys[i], self._labels[i]
+
+    @property
+    def polys(self):
+        return self._polys
+
+    @property
+    def labels(self):
+        return self._labels
+
+    def _store(self, i, poly, labs):
+        if len(poly) < 3:
+            poly, labs = [], []
+        self._polys[i], self._labels[i] = poly, labs
+        self.cnt[i] = len(poly)
+        self.r[i] = P.radius(poly, self.pts[i]) if poly else 0.0
+
+    def run(self, ii, jj, dist, stats):
+        """Every pair in order, with the reach tests of :func:`_screen` done in Python."""
+        r, pts, nrm, off = self.r, self.pts, self.nrm, self.off
+        merge = self.s.merge
+        screened = cuts = cand = 0
+        for i, j, d in zip(ii.tolist(), jj.tolist(), dist.tolist()):
+            screened += 1
+            ri, rj = r[i], r[j]
+            if d > ri + rj + merge or not ri or not rj:
+                continue
+            p, n = pts[i], nrm[j]
+            if abs(p[0] * n[0] + p[1] * n[1] + p[2] * n[2] - off[j]) > ri + merge:
+                continue
+            p, n = pts[j], nrm[i]
+            if abs(p[0] * n[0] + p[1] * n[1] + p[2] * n[2] - off[i]) > rj + merge:
+                continue
+            cand += 1
+            cuts += self.process(i, j)
+        stats["screened"] += screened
+        stats["candidates"] += cand
+        stats["cuts"] += cuts
+
+
 PARALLEL = 1e-12  # |n_a x n_b| below this: the planes are parallel
 
 
@@ -615,13 +678,15 @@ def bound_plain(facetons: Sequence[Faceton], ground: float = 0.0, margin: float 
     if not math.isfinite(ground):
         raise ValueError(f"bound: ground must be finite, got {ground!r}")
     setup = Setup(facetons, ground, margin)
-    state = State(setup, arrays=initial_arrays(setup))
     st = {"screened": 0, "candidates": 0, "cuts": 0, "bands": 0, "rounds": 0}
     if setup.n <= ALL_PAIRS_MAX:
-        ii, jj, dist = _all_pairs(setup)
-        _run_pairs(state, ii, jj, dist, st)
+        state = ListState(setup, *initial_polygons(setup))
+        state.run(*_all_pairs(setup), st)
     else:
+        state = State(setup, arrays=initial_arrays(setup))
         _banded(state, st)
     if stats is not None:
         stats.update(st)
-    return assemble(setup, state.polys, state.labels)
+    if isinstance(state, ListState):
+        return assemble(setup, state.polys, state.labels)
+    return assemble_arrays(setup, state.V, state.cnt, state.L)

@@ -651,7 +651,7 @@ class _Pieces:
     def _insert_breaks(self):
         if not self.breaks:
             return
-        dirs = {lab: self._direction(lab) for lab in self.breaks}
+        dirs = {lab: tuple(np.asarray(self._direction(lab), float).tolist()) for lab in self.breaks}
         for piece in self.pieces:
             ids, labs, srcs, fi = piece
             if not any(l in self.breaks for l in labs):
@@ -665,15 +665,15 @@ class _Pieces:
                 if not br:
                     continue
                 u = dirs[labs[i]]
-                ta = float(np.dot(self.V[a], u))
-                tb = float(np.dot(self.V[b], u))
-                tol = self.ctx.merge * float(np.linalg.norm(u))
+                ta = _dot(self.V[a], u)
+                tb = _dot(self.V[b], u)
+                tol = self.ctx.merge * _norm(u)
                 lo, hi = (ta, tb) if ta < tb else (tb, ta)
                 inner = []
                 for x in br:
                     if x == a or x == b:
                         continue
-                    tx = float(np.dot(self.V[x], u))
+                    tx = _dot(self.V[x], u)
                     if lo + tol < tx < hi - tol:
                         inner.append((tx, x))
                 if inner:
@@ -728,14 +728,18 @@ def _bound_pair(ctx: _Context, A: _Unit, B: _Unit, lines: list) -> bool:
 
 
 class _Graph:
-    """Adjacency of a unit's pieces, with barriers and intersection contacts (G5, G6, G8)."""
+    """Adjacency of a unit's pieces, with barriers and intersection contacts (G5, G6, G8).
+
+    ``adj[p]`` lists ``(q, barrier, midpoint)``: ``barrier`` is the intersection index when
+    the shared edge is a cut edge within S, else None. ``touch[p]``: the intersections
+    piece p touches (for arriving). ``comp[p]``: connected component over all edges."""
 
     def __init__(self, ctx: _Context, pc: _Pieces):
         self.ctx = ctx
-        V = np.asarray(pc.V, dtype=float)
+        V = pc.V
         self.V = V
         npieces = len(pc.pieces)
-        self.cent = np.array([V[p[0]].mean(axis=0) for p in pc.pieces]).reshape(-1, 3)
+        self.cent = [_centroid([V[i] for i in p[0]]) for p in pc.pieces]
         edge_users: Dict[tuple, List[Tuple[int, int]]] = defaultdict(list)
         for pi, (ids, labs, srcs, fi) in enumerate(pc.pieces):
             m = len(ids)
@@ -748,31 +752,30 @@ class _Graph:
         self.adj: List[list] = [[] for _ in range(npieces)]
 
         def on_cut(k, a, b):
-            """Overlap length with S_k and whether the edge lies within S_k."""
+            """Overlap length with S_k, and whether the edge lies within S_k."""
             c = cuts[k]
-            ta, tb = float(V[a] @ c.u), float(V[b] @ c.u)
-            lo, hi = min(ta, tb), max(ta, tb)
+            ta, tb = _dot(V[a], c.ut), _dot(V[b], c.ut)
+            lo, hi = (ta, tb) if ta < tb else (tb, ta)
             ov = min(hi, c.t1) - max(lo, c.t0)
             return ov, (lo >= c.t0 - merge and hi <= c.t1 + merge)
 
-        # contacts of original edges with intersections of their face (G8)
+        # contacts of original edges with the intersections of their face (G8)
         for fi, ks in pc.face_cuts.items():
             for k in ks:
-                c = cuts[k]
                 o = pc.other_owner[k]
-                n, d = ctx.N[o], ctx.D[o]
+                n = tuple(ctx.N[o].tolist())
+                d = float(ctx.D[o])
                 for pi in pc.face_pieces(fi):
-                    ids = pc.pieces[pi][0]
+                    ids, labs = pc.pieces[pi][0], pc.pieces[pi][1]
                     m = len(ids)
                     for i in range(m):
+                        if labs[i][0] == "k":
+                            continue  # cut edges are handled below
                         a, b = ids[i], ids[(i + 1) % m]
-                        if abs(V[a] @ n - d) <= merge and abs(V[b] @ n - d) <= merge:
-                            ov, _ = on_cut(k, a, b)
-                            if ov > merge:
+                        if abs(_dot(V[a], n) - d) <= merge and abs(_dot(V[b], n) - d) <= merge:
+                            if on_cut(k, a, b)[0] > merge:
                                 self.touch[pi].add(k)
-        for key, users in edge_users.items():
-            a, b = key
-            mid = 0.5 * (V[a] + V[b])
+        for (a, b), users in edge_users.items():
             barrier = None
             for pi, i in users:
                 lab = pc.pieces[pi][1][i]
@@ -784,17 +787,18 @@ class _Graph:
                             barrier = lab[1]
             if len(users) < 2:
                 continue
+            va, vb = V[a], V[b]
+            mid = (0.5 * (va[0] + vb[0]), 0.5 * (va[1] + vb[1]), 0.5 * (va[2] + vb[2]))
             for x in range(len(users)):
                 for y in range(x + 1, len(users)):
                     p, q = users[x][0], users[y][0]
                     if p == q:
                         continue
-                    bar = barrier if (pc.pieces[p][3] == pc.pieces[q][3]) else None
+                    bar = barrier if pc.pieces[p][3] == pc.pieces[q][3] else None
                     self.adj[p].append((q, bar, mid))
                     self.adj[q].append((p, bar, mid))
         self.reached = [False] * npieces
         self.dist = [math.inf] * npieces
-        # components (all edges, barriers included) for seeding (G6)
         parent = list(range(npieces))
 
         def find(i):
@@ -834,21 +838,21 @@ def _seeds(ctx: _Context, U: _Unit, pc: _Pieces, gr: _Graph):
     by_owner: Dict[int, List[int]] = defaultdict(list)
     for pi, p in enumerate(pc.pieces):
         by_owner[U.owner[p[3]]].append(pi)
+    V = gr.V
 
-    def piece_of(f):
-        cand = by_owner.get(f)
-        if not cand:
-            return None
-        p = ctx.P[f]
-        n = ctx.N[f]
-        best = min(cand, key=lambda pi: (_point_poly_dist(p, gr.V[pc.pieces[pi][0]], n), pi))
-        return best
+    def piece_of(f, cand):
+        p = tuple(ctx.P[f].tolist())
+        n = tuple(ctx.N[f].tolist())
+        if len(cand) == 1:
+            return cand[0]
+        return min(cand, key=lambda pi: (_point_poly_dist(p, [V[i] for i in pc.pieces[pi][0]], n), pi))
 
     seeds = []
     for f in U.kernels:
-        pi = piece_of(f)
-        if pi is not None:
-            seeds.append((float(np.linalg.norm(ctx.P[f] - gr.cent[pi])), pi))
+        cand = by_owner.get(f)
+        if cand:
+            pi = piece_of(f, cand)
+            seeds.append((_norm(_sub(tuple(ctx.P[f].tolist()), gr.cent[pi])), pi))
     if not U.loose:
         seeded = {gr.comp[pi] for _, pi in seeds}
         kp = ctx.P[U.kernels[0]]
@@ -858,12 +862,11 @@ def _seeds(ctx: _Context, U: _Unit, pc: _Pieces, gr: _Graph):
         for comp in sorted(comps, key=lambda c: min(int(ctx.rank[o]) for o in comps[c])):
             if comp in seeded:
                 continue
-            owners = sorted(comps[comp], key=lambda o: (round(float(np.linalg.norm(ctx.P[o] - kp)) / ctx.quantum), int(ctx.rank[o])))
-            f = owners[0]
-            cand = [pi for pi in by_owner[f] if gr.comp[pi] == comp]
-            p, n = ctx.P[f], ctx.N[f]
-            pi = min(cand, key=lambda q: (_point_poly_dist(p, gr.V[pc.pieces[q][0]], n), q))
-            seeds.append((float(np.linalg.norm(p - kp) + np.linalg.norm(p - gr.cent[pi])), pi))
+            f = min(comps[comp], key=lambda o: (int(round(float(np.linalg.norm(ctx.P[o] - kp)) / ctx.quantum)),
+                                               int(ctx.rank[o])))
+            pi = piece_of(f, [q for q in by_owner[f] if gr.comp[q] == comp])
+            p = tuple(ctx.P[f].tolist())
+            seeds.append((float(np.linalg.norm(ctx.P[f] - kp)) + _norm(_sub(p, gr.cent[pi])), pi))
     return seeds
 
 
@@ -878,29 +881,31 @@ def _flood(ctx: _Context, units, sides, graphs, cuts):
         gr = graphs[u]
         heap = list(starts)
         heapq.heapify(heap)
+        reached, cent = gr.reached, gr.cent
         while heap:
             d, pi = heapq.heappop(heap)
-            if gr.reached[pi]:
+            if reached[pi]:
                 continue
-            gr.reached[pi] = True
+            reached[pi] = True
             gr.dist[pi] = d
             arrived[u].update(gr.touch[pi])
-            c = gr.cent[pi]
+            c = cent[pi]
             for qj, bar, mid in gr.adj[pi]:
-                if gr.reached[qj]:
+                if reached[qj]:
                     continue
-                dm = d + float(np.linalg.norm(mid - c))
+                dm = d + _norm(_sub(mid, c))
                 if bar is None:
-                    heapq.heappush(heap, (dm + float(np.linalg.norm(gr.cent[qj] - mid)), qj))
+                    heapq.heappush(heap, (dm + _norm(_sub(cent[qj], mid)), qj))
                 else:
-                    key = (int(round(dm / q)), tuple(round(x / q) for x in mid.tolist()),
-                           units[u].rank, qj)
-                    heapq.heappush(fronts, (key, u, qj, bar, dm, mid))
+                    key = (int(round(dm / q)), tuple(int(round(x / q)) for x in mid),
+                           units[u].rank, u, qj)
+                    heapq.heappush(fronts, (key, qj, bar, dm, mid))
 
     for u in (0, 1):
         flood(u, _seeds(ctx, units[u], sides[u], graphs[u]))
     while fronts:
-        _, u, qj, bar, dm, mid = heapq.heappop(fronts)
+        key, qj, bar, dm, mid = heapq.heappop(fronts)
+        u = key[3]
         gr = graphs[u]
         if gr.reached[qj]:
             continue
@@ -908,7 +913,7 @@ def _flood(ctx: _Context, units, sides, graphs, cuts):
             ctx.stats["closed_fronts"] += 1
             continue  # closed intersection
         ctx.stats["open_fronts"] += 1
-        flood(u, [(dm + float(np.linalg.norm(gr.cent[qj] - mid)), qj)])
+        flood(u, [(dm + _norm(_sub(gr.cent[qj], mid)), qj)])
 
 
 def _rebuild(U: _Unit, pc: _Pieces, keep):

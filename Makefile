@@ -1,5 +1,7 @@
-# The two set-up commands of the README: `make run` (main job) and `make test` (all tests).
-# Both install what is missing first (scripts/setup.sh is idempotent and fast).
+# Shortcuts for the README's two commands, `bash scripts/run.sh` (main job) and
+# `bash scripts/test.sh` (all tests); both install what is missing first (scripts/setup.sh
+# is idempotent and fast). The scripts need only bash, so a bare Debian 12 without make
+# can run them.
 PY := /usr/bin/python3
 SCENE ?= examples/box_house.json
 OUT ?= out
@@ -8,10 +10,10 @@ OUT ?= out
 setup:
 	@bash scripts/setup.sh
 
-run: setup
-	@bin/faceton build examples/figure2_house.json --out $(OUT)
+run:
+	@bash scripts/run.sh examples/figure2_house.json --out $(OUT)
 
-test: setup
+test:
 	@bash scripts/test.sh
 
 unit: setup

@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
-# The whole test suite: plain pytest (no FreeCAD), FreeCADCmd tests, GUI tests under Xvfb.
+# The whole test suite (README, second command); installs what is missing first: plain pytest (no FreeCAD), FreeCADCmd tests, GUI tests under Xvfb.
 # Each suite appends "passed failed" to a tally; the last line is the combined count.
 set -uo pipefail
 cd "$(dirname "$0")/.."
+bash scripts/setup.sh || exit 1
 export PYTHONDONTWRITEBYTECODE=1
 tally=$(mktemp); trap 'rm -f "$tally"' EXIT
 status=0

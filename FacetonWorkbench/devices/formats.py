@@ -38,7 +38,6 @@ MAX_LINE = 512          # bytes; a longer "line" is garbage and is dropped
 MAX_DATAGRAM = 8192     # bytes
 
 _NUM = r"[-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?"
-_SEP = r"(?:\s*,\s*|\s+)"
 _SPLIT = re.compile(r"\s*,\s*|\s+")
 
 

@@ -36,12 +36,13 @@ from __future__ import annotations
 import math
 import os
 import time
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass
 from typing import Optional
 
 from .errors import ConfigError, DeviceBusy, DeviceDisconnected, DeviceNotFound, \
     DevicePermissionError
 from .pose import IDENTITY, Pose, qmul, qnormalize, quat_from_rotvec
+from .diagnostics import processes_holding
 from .source import Source
 
 VENDORS = (0x046D, 0x256F)
@@ -332,78 +333,39 @@ def _has_hidraw_nodes() -> bool:
         return False
 
 
-def processes_holding(paths) -> list:
-    """``["name[pid]", ...]`` of processes with one of ``paths`` open, from /proc (only the
-    processes this user may inspect)."""
-    targets = set()
-    for p in paths:
-        try:
-            targets.add(os.path.realpath(p))
-        except OSError:
-            pass
-    me = os.getpid()
-    found = []
+def usb_node_for(libusb_path: str) -> Optional[str]:
+    """``/dev/bus/usb/BBB/DDD`` for hidapi-libusb's path ``"bbbb:dddd:ii"`` (hex), or None."""
+    parts = libusb_path.split(":")
     try:
-        pids = [int(p) for p in os.listdir("/proc") if p.isdigit()]
-    except OSError:
-        return found
-    for pid in pids:
-        if pid == me:
-            continue
-        fd_dir = f"/proc/{pid}/fd"
-        try:
-            fds = os.listdir(fd_dir)
-        except OSError:
-            continue
-        for fd in fds:
-            try:
-                if os.readlink(f"{fd_dir}/{fd}") in targets:
-                    with open(f"/proc/{pid}/comm") as f:
-                        found.append(f"{f.read().strip()}[{pid}]")
-                    break
-            except OSError:
-                continue
-    return found
-
-
-def _input_nodes_for(hidraw_path: str) -> list:
-    """``/dev/input/event*`` nodes of the same HID device (spacenavd reads and may grab
-    these, which leaves hidraw working but is worth naming when the device stays silent)."""
-    name = os.path.basename(hidraw_path)
-    base = f"/sys/class/hidraw/{name}/device/input"
-    out = []
-    try:
-        for inp in os.listdir(base):
-            for e in os.listdir(os.path.join(base, inp)):
-                if e.startswith("event"):
-                    out.append(f"/dev/input/{e}")
-    except OSError:
-        pass
-    return out
+        bus, addr = int(parts[0], 16), int(parts[1], 16)
+    except (IndexError, ValueError):
+        return None
+    return f"/dev/bus/usb/{bus:03d}/{addr:03d}"
 
 
 def diagnose_open_failure(path: str, model: str = "SpaceMouse") -> Exception:
-    """One clear error for a device node that enumerate listed but open refused:
-    absent (gone meanwhile), permission denied (with the udev rule), or held by another
-    program (with its name)."""
-    if path.startswith("/dev/"):
-        if not os.path.exists(path):
-            return DeviceNotFound(f"{model} at {path} disappeared before it could be opened "
-                                  "(unplugged?)")
-        if not os.access(path, os.R_OK | os.W_OK):
-            return DevicePermissionError(
-                f"permission denied opening {model} at {path}: the device is there but this "
-                f"user may not read it. Install this udev rule:\n{UDEV_RULE}")
-        holders = processes_holding([path])
-        if holders:
-            return DeviceBusy(f"{model} at {path} is held by another program "
-                              f"({', '.join(holders)}); close it or use backend=hidraw")
-        return DeviceBusy(f"cannot open {model} at {path} although it exists and is readable; "
-                          "another program may hold it")
-    # libusb path ("1-2:1.0"): the open fails when another program claimed the interface
-    return DeviceBusy(f"cannot open {model} at USB {path} with libusb: another program "
-                      "(spacenavd, a 3Dconnexion driver) holds it, or this user may not access "
-                      f"USB devices. Prefer backend=hidraw; for permissions:\n{UDEV_RULE}")
+    """One clear error for a device that enumerate listed but open refused: absent (gone
+    meanwhile), permission denied (with the udev rule), or held by another program (with its
+    name and pid). ``path`` is a hidraw node, or hidapi-libusb's ``bus:device:interface``,
+    which is checked through its ``/dev/bus/usb`` node."""
+    node = path if path.startswith("/") else usb_node_for(path)
+    libusb = node is not path
+    if node is None:
+        return DeviceBusy(f"cannot open {model} at {path}; another program may hold it")
+    if not os.path.exists(node):
+        return DeviceNotFound(f"{model} at {node} disappeared before it could be opened "
+                              "(unplugged?)")
+    if not os.access(node, os.R_OK | os.W_OK):
+        return DevicePermissionError(
+            f"permission denied opening {model} at {node}: the device is there but this "
+            f"user may not read it. Install this udev rule:\n{UDEV_RULE}")
+    holders = processes_holding([node])
+    if holders:
+        how = " (libusb needs the interface to itself; backend=hidraw shares it)" if libusb else ""
+        return DeviceBusy(f"{model} at {node} is held by another program "
+                          f"({', '.join(holders)}){how}; close it and the device reconnects")
+    return DeviceBusy(f"cannot open {model} at {node} although it exists and is readable; "
+                      "another program (spacenavd, a 3Dconnexion driver) may hold it")
 
 
 # --- recorded reports ----------------------------------------------------------------------

@@ -27,10 +27,10 @@ from __future__ import annotations
 import errno
 import os
 import time
-from typing import Optional
 
 from .errors import ConfigError, DeviceBusy, DeviceDisconnected, DeviceNotFound, \
     DevicePermissionError, FormatError
+from .diagnostics import processes_holding
 from .formats import MAX_LINE, Decoder
 from .source import Source
 
@@ -213,6 +213,5 @@ def classify_serial_error(port: str, exc: Exception):
 
 def _holders(path: str) -> str:
     """`` (held by: name[pid], ...)`` from /proc, or ``""`` when unknown or not allowed."""
-    from .hid_source import processes_holding
     found = processes_holding([path])
     return f" (held by: {', '.join(found)})" if found else ""

@@ -36,7 +36,7 @@ from dataclasses import replace
 from typing import Callable, Optional
 
 from .errors import ConfigError
-from .pose import IDENTITY, ButtonEvent, Pose, qconj, qmul, qnormalize, rotate
+from .pose import ButtonEvent, Pose, qconj, qmul, qnormalize, rotate
 from .source import RateMeter, Source, Status
 
 MAX_EVENTS = 256

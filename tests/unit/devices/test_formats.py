@@ -1,6 +1,5 @@
 """Every line and datagram format: good records, each kind of bad record, and the framer."""
 
-import json
 import math
 import struct
 

@@ -318,3 +318,11 @@ def test_held_by_another_program_names_it(fake_node):
     finally:
         holder.stdin.close()
         holder.wait(5)
+
+
+def test_libusb_paths_are_checked_through_their_usb_node():
+    from FacetonWorkbench.devices.hid_source import usb_node_for
+    assert usb_node_for("0001:000a:00") == "/dev/bus/usb/001/010"
+    assert usb_node_for("garbage") is None
+    e = diagnose_open_failure("0063:00ff:00", "SpaceMouse Pro")      # bus 99: not there
+    assert type(e).__name__ == "DeviceNotFound" and "/dev/bus/usb/099/255" in str(e)

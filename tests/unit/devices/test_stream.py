@@ -11,7 +11,7 @@ import pytest
 
 from FacetonWorkbench.devices import (ButtonMap, Clutch, ConfigError, OneEuroPose, Pose,
                                       PoseStream, Source, open_source)
-from FacetonWorkbench.devices.pose import qangle, quat_from_axis_angle, rotate
+from FacetonWorkbench.devices.pose import quat_from_axis_angle
 from device_helpers import Collector, approx_tuple, same_rotation, wait_for
 
 

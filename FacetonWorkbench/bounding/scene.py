@@ -5,6 +5,18 @@ Format, version 1::
     {"format": "faceton-scene", "version": 1, "units": "mm", "ground": 0,
      "facetons": [{"name": "A", "point": [0, 1500, 1250], "normal": [1, 0, 0]}]}
 
+With groups (section 5.2), two more lists::
+
+     "presets": [{"kind": "quad_pillar", "name": "P", "pose": {"position": [1500, 1200, 0],
+                  "rotation": {"axis": [0, 0, 1], "angle": 0}},
+                  "parameters": {"scale": [400, 400, 3000]}}],
+     "groups":  [{"name": "G", "kernel": "A", "members": ["A", "B", "P"]}]
+
+A member is a faceton, a preset or a group, by name; groups nest; each item belongs to at
+most one group; the kernel is a faceton of the group's subtree (a preset's facetons are
+``<preset>.<k>``). Names are unique across facetons, presets, preset facetons and groups.
+Items in no group are the children of the root (``Scene.tree()``), in file order.
+
 Every error is a :class:`SceneError` (a ValueError) whose message names the file and the
 field, e.g. ``house.json: facetons[2].normal: is zero``. Writing is atomic: the file is
 written next to its destination and renamed, so a failed save never leaves half a file.
@@ -38,6 +50,10 @@ class Scene:
     #: the raw ``groups`` and ``presets`` entries, validated by the groups layer
     groups: List[dict] = field(default_factory=list)
     presets: List[dict] = field(default_factory=list)
+
+    def tree(self, name: str = "scene"):
+        """The scene as a :class:`~.groups.Group` tree (root without kernel), validated."""
+        return build_tree(self.facetons, self.groups, self.presets, "scene", name)
 
 
 def _fail(where: str, field_: str, msg: str):
@@ -108,7 +124,146 @@ def scene_from_dict(data: Any, where: str = "scene") -> Scene:
         _fail(where, "groups", "must be a list")
     if not isinstance(presets, list):
         _fail(where, "presets", "must be a list")
+    if groups or presets:
+        # positions of presets are lengths too: scale them with the units
+        if k != 1.0:
+            presets = [_scaled_preset(p, k) for p in presets]
+        build_tree(facetons, groups, presets, where)
     return Scene(facetons, ground, "mm", list(groups), list(presets))
+
+
+def _scaled_preset(p, k):
+    if not isinstance(p, dict):
+        return p
+    out = dict(p)
+    pose = p.get("pose")
+    if isinstance(pose, dict) and isinstance(pose.get("position"), list):
+        pose = dict(pose)
+        pose["position"] = [c * k if isinstance(c, (int, float)) and not isinstance(c, bool) else c
+                            for c in pose["position"]]
+        out["pose"] = pose
+    params = p.get("parameters")
+    if isinstance(params, dict):
+        params = dict(params)
+        for key in ("scale", "radius"):
+            v = params.get(key)
+            if isinstance(v, (int, float)) and not isinstance(v, bool):
+                params[key] = v * k
+            elif isinstance(v, list):
+                params[key] = [c * k if isinstance(c, (int, float)) and not isinstance(c, bool) else c
+                               for c in v]
+        out["parameters"] = params
+    return out
+
+
+def build_tree(facetons, groups, presets, where: str = "scene", root_name: str = "scene"):
+    """Validate ``groups``/``presets`` entries against the facetons and build the tree.
+
+    Raises :class:`SceneError` naming the entry and field: unknown member, an item in two
+    groups, a cycle, a kernel outside its group, a bad preset kind or parameter, a name
+    used twice."""
+    from .groups import Group
+    from .presets import preset_from_dict
+
+    owner_of = {}          # name -> "facetons[i]" / "presets[i]" / "groups[i]"
+    for i, f in enumerate(facetons):
+        owner_of[f.name] = f"facetons[{i}]"
+    preset_groups = {}
+    for i, p in enumerate(presets):
+        w = f"presets[{i}]"
+        try:
+            g = preset_from_dict(p, w)
+        except ValueError as e:
+            raise SceneError(f"{where}: {e}") from None
+        for name in [g.name] + [f.name for f in g.children]:
+            if name in owner_of:
+                _fail(where, f"{w}.name", f"name {name!r} is already used by {owner_of[name]}")
+            owner_of[name] = w
+        preset_groups[g.name] = g
+    entries = {}
+    for i, g in enumerate(groups):
+        w = f"groups[{i}]"
+        if not isinstance(g, dict):
+            _fail(where, w, "must be an object with name, kernel and members")
+        bad = sorted(set(g) - {"name", "kernel", "members"})
+        if bad:
+            _fail(where, f"{w}.{bad[0]}", "unknown field")
+        for key in ("name", "kernel", "members"):
+            if key not in g:
+                _fail(where, f"{w}.{key}", "is missing")
+        name = g["name"]
+        if not isinstance(name, str) or not name:
+            _fail(where, f"{w}.name", f"must be a non-empty string, got {json.dumps(name)}")
+        if name in owner_of:
+            _fail(where, f"{w}.name", f"name {name!r} is already used by {owner_of[name]}")
+        owner_of[name] = w
+        members = g["members"]
+        if not isinstance(members, list) or not members:
+            _fail(where, f"{w}.members", "must be a non-empty list of names")
+        if not isinstance(g["kernel"], str):
+            _fail(where, f"{w}.kernel", f"must be a faceton name, got {json.dumps(g['kernel'])}")
+        entries[name] = (i, g)
+    parent = {}
+    for name, (i, g) in entries.items():
+        for j, m in enumerate(g["members"]):
+            f = f"groups[{i}].members[{j}]"
+            if not isinstance(m, str):
+                _fail(where, f, f"must be a name, got {json.dumps(m)}")
+            if m not in owner_of or owner_of[m].startswith("presets") and m not in preset_groups:
+                hint = " (a preset's facetons belong to their preset)" if m in owner_of else ""
+                _fail(where, f, f"unknown member {m!r}{hint}")
+            if m == name:
+                _fail(where, f, f"group {name!r} cannot contain itself")
+            if m in parent:
+                _fail(where, f, f"{m!r} is already a member of group {parent[m]!r}; "
+                                f"an item belongs to at most one group")
+            parent[m] = name
+    # cycles: follow parents upwards from every group
+    for name in entries:
+        seen = [name]
+        cur = name
+        while cur in parent:
+            cur = parent[cur]
+            if cur in seen:
+                i = entries[name][0]
+                _fail(where, f"groups[{i}]", "cycle: " + " -> ".join(seen[seen.index(cur):] + [cur]))
+            seen.append(cur)
+    by_name = {f.name: f for f in facetons}
+    built = {}
+
+    def build(name):
+        if name in built:
+            return built[name]
+        i, g = entries[name]
+        kids = []
+        for m in g["members"]:
+            if m in entries:
+                kids.append(build(m))
+            elif m in preset_groups:
+                kids.append(preset_groups[m])
+            else:
+                kids.append(by_name[m])
+        try:
+            node = Group(name, tuple(kids), g["kernel"])
+        except ValueError as e:
+            _fail(where, f"groups[{i}].kernel", str(e))
+        built[name] = node
+        return node
+
+    top = []
+    for f in facetons:
+        if f.name not in parent:
+            top.append(f)
+    for p in presets:
+        if p["name"] not in parent:
+            top.append(preset_groups[p["name"]])
+    for name in entries:
+        if name not in parent:
+            top.append(build(name))
+    try:
+        return Group(root_name, tuple(top), None)
+    except ValueError as e:
+        raise SceneError(f"{where}: {e}") from None
 
 
 def scene_to_dict(scene: Scene) -> dict:

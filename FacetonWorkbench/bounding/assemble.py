@@ -21,6 +21,7 @@ Steps
 from __future__ import annotations
 
 from collections import deque
+from itertools import chain
 
 import numpy as np
 
@@ -143,8 +144,8 @@ def _t_candidates(setup, verts, faces, flabels, owners_idx):
     sizes = np.fromiter((len(f) for f in faces), dtype=np.int64, count=nf)
     starts = np.cumsum(sizes) - sizes
     fv_face = np.repeat(np.arange(nf), sizes)
-    fv_vert = np.fromiter((v for f in faces for v in f), dtype=np.int64, count=int(sizes.sum()))
-    fv_lab = np.fromiter((l for labs in flabels for l in labs), dtype=np.int64, count=len(fv_vert))
+    fv_vert = np.fromiter(chain.from_iterable(faces), dtype=np.int64, count=int(sizes.sum()))
+    fv_lab = np.fromiter(chain.from_iterable(flabels), dtype=np.int64, count=len(fv_vert))
     face_of = np.full(setup.n + 1, -1, dtype=np.int64)
     face_of[np.asarray(owners_idx, dtype=np.int64)] = np.arange(nf)
     other = face_of[np.where(fv_lab >= 0, fv_lab, setup.n)]
@@ -210,66 +211,68 @@ def _insert_t_vertices(setup, verts, faces, flabels, owners_idx):
 
 
 def _orient(verts, faces, flabels):
-    edge_faces = {}
-    for fi, f in enumerate(faces):
-        m = len(f)
-        for k in range(m):
-            a, b = f[k], f[k + 1 - m]
-            key = (a, b) if a < b else (b, a)
-            users = edge_faces.get(key)
-            if users is None:
-                edge_faces[key] = [(fi, a < b)]
-            else:
-                users.append((fi, a < b))
+    """Consistent winding per component, outward for closed ones (vectorised).
+
+    Each face gets (root, parity): the lowest-numbered face of its component and whether
+    its winding must be reversed relative to the root's. Both spread across manifold
+    edges by min-label propagation with pointer jumping; a closed component whose
+    signed volume comes out negative is reversed as a whole.
+    """
     nf = len(faces)
-    flip = [None] * nf
-    comp_of = [0] * nf
-    closed = []
-    for seed in range(nf):
-        if flip[seed] is not None:
-            continue
-        cid = len(closed)
-        flip[seed] = False
-        comp_of[seed] = cid
-        queue = deque([seed])
-        is_closed = True
-        while queue:
-            fi = queue.popleft()
-            f = faces[fi]
-            m = len(f)
-            mine_flip = flip[fi]
-            for k in range(m):
-                a, b = f[k], f[k + 1 - m]
-                users = edge_faces[(a, b) if a < b else (b, a)]
-                if len(users) != 2:
-                    is_closed = False
-                    continue
-                g, gdir = users[1] if users[0][0] == fi else users[0]
-                if g == fi:
-                    is_closed = False
-                    continue
-                if flip[g] is None:
-                    # g must run the edge the other way: gdir ^ flip[g] == not (a<b ^ flip[fi])
-                    flip[g] = gdir ^ (not ((a < b) ^ mine_flip))
-                    comp_of[g] = cid
-                    queue.append(g)
-        closed.append(is_closed)
-    # signed volume per component, all faces at once (fan triangles about vertex 0)
-    tri_face = [fi for fi, f in enumerate(faces) for _ in range(len(f) - 2)]
-    t0 = [f[0] for f in faces for _ in range(len(f) - 2)]
-    t1 = [f[k] for f in faces for k in range(1, len(f) - 1)]
-    t2 = [f[k + 1] for f in faces for k in range(1, len(f) - 1)]
+    if nf == 0:
+        return
+    sizes = np.fromiter((len(f) for f in faces), dtype=np.int64, count=nf)
+    he_face = np.repeat(np.arange(nf), sizes)
+    a = np.fromiter(chain.from_iterable(faces), dtype=np.int64, count=int(sizes.sum()))
+    starts = np.cumsum(sizes) - sizes
+    local = np.arange(len(a)) - np.repeat(starts, sizes)
+    b = a[np.where(local + 1 < np.repeat(sizes, sizes), np.arange(len(a)) + 1,
+                   np.repeat(starts, sizes))]
+    nv = int(max(a.max(), b.max())) + 1
+    key = np.minimum(a, b) * nv + np.maximum(a, b)
+    fwd = a < b
+    order = np.argsort(key, kind="stable")
+    skey = key[order]
+    first = np.r_[True, skey[1:] != skey[:-1]]
+    group = np.cumsum(first) - 1
+    gsize = np.bincount(group)[group]
+    # manifold edges: exactly two half-edges, of two different faces
+    two = np.nonzero(first & (gsize == 2))[0]
+    f1, f2 = he_face[order[two]], he_face[order[two + 1]]
+    ok = f1 != f2
+    c = (fwd[order[two]] == fwd[order[two + 1]])[ok].astype(np.int64)  # same way: flip one
+    f1, f2 = f1[ok], f2[ok]
+    bad_faces = he_face[order[gsize != 2]]
+    src = np.concatenate([f1, f2])
+    dst = np.concatenate([f2, f1])
+    cc = np.concatenate([c, c])
+    label = np.arange(nf)
+    parity = np.zeros(nf, dtype=np.int64)
+    for _ in range(4 * nf + 4):
+        val = label * 2 + parity
+        cand = val.copy()
+        np.minimum.at(cand, dst, label[src] * 2 + (parity[src] ^ cc))
+        lab2, par2 = cand // 2, cand % 2
+        # pointer jumping: orientation relative to the root of the root
+        lab3, par3 = lab2[lab2], par2 ^ par2[lab2]
+        if np.array_equal(lab3, label) and np.array_equal(par3, parity):
+            break
+        label, parity = lab3, par3
+    comps, comp = np.unique(label, return_inverse=True)
+    closed = np.ones(len(comps), dtype=bool)
+    closed[comp[bad_faces]] = False
+    # signed volume per component (fan triangles about each face's first vertex)
+    tri_face = np.repeat(np.arange(nf), sizes - 2)
+    t0 = a[np.repeat(starts, sizes - 2)]
+    tri_local = np.arange(int((sizes - 2).sum())) - np.repeat(np.cumsum(sizes - 2) - (sizes - 2), sizes - 2)
+    t1 = a[np.repeat(starts, sizes - 2) + tri_local + 1]
+    t2 = a[np.repeat(starts, sizes - 2) + tri_local + 2]
     vol = np.einsum("ij,ij->i", verts[t0], np.cross(verts[t1], verts[t2]))
-    sign = np.where(np.array(flip, dtype=bool), -1.0, 1.0)[tri_face]
-    comp = np.array(comp_of, dtype=np.int64)[tri_face]
-    per_comp = np.bincount(comp, weights=vol * sign, minlength=len(closed))
-    for fi in range(nf):
-        c = comp_of[fi]
-        if closed[c] and per_comp[c] < 0:
-            flip[fi] = not flip[fi]
-    for fi, fl in enumerate(flip):
-        if fl:
-            faces[fi] = faces[fi][::-1]
-            labs = flabels[fi][::-1]
-            # edge k of the reversed face is the old edge m-2-k (labels shift by one)
-            flabels[fi] = labs[1:] + labs[:1]
+    sign = np.where(parity[tri_face] == 1, -1.0, 1.0)
+    per_comp = np.bincount(comp[tri_face], weights=vol * sign, minlength=len(comps))
+    flip = (parity == 1) ^ (closed & (per_comp < 0))[comp]
+    for fi in np.nonzero(flip)[0].tolist():
+        faces[fi] = faces[fi][::-1]
+        labs = flabels[fi][::-1]
+        # edge k of the reversed face is the old edge m-2-k (labels shift by one)
+        flabels[fi] = labs[1:] + labs[:1]

@@ -678,6 +678,15 @@ def bound_plain(facetons: Sequence[Faceton], ground: float = 0.0, margin: float 
     if not math.isfinite(ground):
         raise ValueError(f"bound: ground must be finite, got {ground!r}")
     setup = Setup(facetons, ground, margin)
+    return bound_setup(setup, stats)
+
+
+def bound_setup(setup: Setup, stats: dict | None = None) -> Mesh:
+    """Run the pair loop and the mesh assembly for a prepared :class:`Setup`.
+
+    The hook for callers that choose the region and tolerances themselves (group
+    bounding uses the whole tree's scene box for every subgroup).
+    """
     st = {"screened": 0, "candidates": 0, "cuts": 0, "bands": 0, "rounds": 0}
     if setup.n <= ALL_PAIRS_MAX:
         state = ListState(setup, *initial_polygons(setup))

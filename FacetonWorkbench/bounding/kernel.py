@@ -35,14 +35,20 @@ Semantics (the paper leaves these open; each is a decision of this implementatio
 Speed
 -----
 A pair can only cut if its polygons reach each other: ``|p_A - p_B| <= r_A + r_B`` with
-r the largest distance from a faceton's point to its polygon's vertices. Polygons only
-shrink, so once this fails it fails for good. Pairs are therefore generated lazily in
-distance bands (each band twice as long as the one before) and only for facetons whose
-polygon is still large enough to reach that far; band pairs are screened in blocks by
-vectorised tests against the polygons as they stand (radius, plane distance, then the
-exact chord test on padded arrays), and only pairs that pass go through the sequential
-loop. A pair whose screening is stale (one of its polygons changed earlier in the
-block) is re-tested exactly. The result is the same as processing every pair in order.
+r the largest distance from a faceton's point to its polygon's vertices, and each plane
+must pass within r of the other's point. Polygons only shrink, so once a test fails it
+fails for good, and the result is the same as processing every pair in order.
+
+* Small scenes (up to ``ALL_PAIRS_MAX`` facetons) run every pair through those reach
+  tests in plain Python (:class:`ListState`): below a few hundred pairs numpy's per-call
+  overhead costs more than the arithmetic it would vectorise.
+* Larger scenes generate pairs lazily in distance bands (each twice as long as the one
+  before), only for facetons whose polygon still reaches that far (no all-pairs array:
+  10,000 facetons fit in a few hundred MiB). A band's pairs are screened in chunks by
+  vectorised tests on padded arrays (:class:`State`): reach, then the exact chord test.
+  The pairs that pass are processed in *rounds*: a pair is ready when neither of its
+  facetons occurs in an earlier pending pair, so the ready pairs of a round touch
+  pairwise distinct polygons and are tested and cut together by one vectorised clip.
 """
 
 from __future__ import annotations

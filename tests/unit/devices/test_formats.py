@@ -255,3 +255,10 @@ def test_datagram_parsers_never_raise_anything_but_format_error(data):
             parse(data, "fuzz")
         except FormatError:
             pass
+
+
+def test_the_documented_examples_parse():
+    # the examples in docs/devices.md, verbatim
+    assert parse_pose_line("QUAT 0.7071,0,0,0.7071 B1*4E")[2] == 1
+    assert parse_pose_line("POSE 120.5 -30 1500 1 0 0 0")[0] == (120.5, -30, 1500)
+    assert make_fastrak_parser(1)("01  12.34-105.67   8.90 0.7071 0.0000 0.7071 0.0000")

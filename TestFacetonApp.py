@@ -13,6 +13,7 @@ for _p in (_here, os.path.join(_here, "tests", "app")):
 
 from test_fapp_shapes import *      # noqa: E402,F401,F403
 from test_fapp_objects import *     # noqa: E402,F401,F403
+from test_fapp_presets import *     # noqa: E402,F401,F403
 from test_fapp_persist import *     # noqa: E402,F401,F403
 from test_fapp_bim import *         # noqa: E402,F401,F403
 from test_fapp_cli import *         # noqa: E402,F401,F403

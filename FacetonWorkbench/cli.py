@@ -99,16 +99,18 @@ def cmd_bound(args) -> int:
 
     scene = load_scene(args.scene)
     t0 = time.perf_counter()
-    mesh = bound(scene.facetons, ground=scene.ground)
+    tree = scene.tree() if scene.groups or scene.presets else None
+    mesh = bound(tree if tree is not None else scene.facetons, ground=scene.ground)
     dt = 1000 * (time.perf_counter() - t0)
     s = mesh.summary()
     if args.json:
-        s["facetons"] = len(scene.facetons)
+        s["facetons"] = len(tree.facetons()) if tree is not None else len(scene.facetons)
         s["owners"] = len(set(mesh.owners))
         s["time_ms"] = dt
         print(json.dumps(s, indent=1))
         return 0
-    print(f"{os.path.basename(args.scene)}: {len(scene.facetons)} facetons -> {s['faces']} faces "
+    n = len(tree.facetons()) if tree is not None else len(scene.facetons)
+    print(f"{os.path.basename(args.scene)}: {n} facetons -> {s['faces']} faces "
           f"({len(set(mesh.owners))} owners), {s['vertices']} vertices, "
           f"{s['open_edges']} open edges, {s['box_faces']} box faces, bound in {dt:.1f} ms")
     for i, sh in enumerate(s["shells"]):
@@ -187,12 +189,14 @@ def build_one(scene_path: str, out_dir: str, ifc_type: str, png: bool = True) ->
                            f"): no solids, IFC or STEP written")
             doc.saveAs(os.path.join(stage, files["fcstd"]))
             t = lap("fcstd", t)
+        all_facetons = scene.tree().facetons()
         if png:
             render.render(mesh, os.path.join(stage, f"{stem}.png"), ground=scene.ground,
-                           points=[f.point for f in scene.facetons])
+                          points=[f.point for f in all_facetons])
             files["png"] = f"{stem}.png"
             t = lap("png", t)
-        report = make_report(scene_path, scene, mesh, labels, timings, files, solids, ifc_type)
+        report = make_report(scene_path, all_facetons, mesh, labels, timings, files, solids,
+                             ifc_type)
         report["files"]["report"] = "report.json"
         with open(os.path.join(stage, "report.json"), "w", encoding="utf-8") as fh:
             json.dump(report, fh, indent=1)
@@ -207,8 +211,10 @@ def build_one(scene_path: str, out_dir: str, ifc_type: str, png: bool = True) ->
             FreeCAD.closeDocument(doc.Name)
 
 
-def make_report(scene_path, scene, mesh, labels, timings, files, solids, ifc_type) -> dict:
-    per: Dict[str, dict] = {f.name: {"area": 0.0, "faces": 0} for f in scene.facetons}
+def make_report(scene_path, facetons, mesh, labels, timings, files, solids, ifc_type) -> dict:
+    """report.json: per faceton (scene names; a preset's are ``<preset>.<k>``) its area (mm^2)
+    and face count, the shells, open edges, box faces, solids, files and timings (ms)."""
+    per: Dict[str, dict] = {f.name: {"area": 0.0, "faces": 0} for f in facetons}
     for fi, owner in enumerate(mesh.owners):
         name = labels.get(owner, owner)
         entry = per.setdefault(name, {"area": 0.0, "faces": 0})

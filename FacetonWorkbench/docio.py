@@ -1,41 +1,84 @@
 """Document <-> scene file, both ways.
 
-A scene file (``FacetonWorkbench.bounding.scene``) holds facetons by name with points and
-normals in document coordinates. Loading it makes one FacetonModel with one Faceton per entry
-(the scene's name becomes the faceton's ``Label``; FreeCAD picks the object ``Name``), in one
-undo transaction; a bad scene raises :class:`SceneError` before any object is made.
-Exporting walks the model's tree and writes every faceton at its document-coordinate pose,
-named by its Label (made unique if two Labels collide).
+Loading (:func:`model_from_scene`) validates the whole scene first (``Scene.tree()``: every
+faceton, preset and group, with a :class:`SceneError` naming the file and field), then makes,
+in one undo transaction, a FacetonModel with
+
+- one Faceton per scene faceton (the scene's name becomes its ``Label``; FreeCAD picks the
+  object ``Name``, which the face map and the kernel use);
+- one predefined FacetonGroup per preset (``make_preset``: its parameters as properties, its
+  members labelled ``<preset>.<k>`` as in the scene format);
+- one custom FacetonGroup per group (``make_group``), nested as in the file, with its kernel.
+
+Exporting (:func:`scene_from_model`) walks the model's tree and writes facetons at their
+document-coordinate poses, presets with their pose and parameters, and groups with their
+members and kernel, all named by Label (made unique when two Labels collide).
 """
 
 from __future__ import annotations
 
+import math
 import os
-from typing import Optional
+from typing import Dict, List
 
 import FreeCAD
 
 from .bounding.scene import Scene, SceneError, load_scene, save_scene
-from .make import make_faceton, make_model, transaction
-from .objects.common import is_faceton, is_group, is_model
+from .make import make_faceton, make_group, make_model, make_preset, transaction
+from .objects.common import global_placement, is_faceton, is_group, is_model
 from .objects.faceton import point_normal
+from .objects.group import is_preset, preset_parameters
 
 __all__ = ["model_from_scene", "scene_from_model", "open_scene", "export_scene", "SceneError"]
 
 
+def _placement_of_pose(pose) -> "FreeCAD.Placement":
+    R, t = pose.rotation, pose.position
+    m = FreeCAD.Matrix(R[0][0], R[0][1], R[0][2], t[0],
+                       R[1][0], R[1][1], R[1][2], t[1],
+                       R[2][0], R[2][1], R[2][2], t[2],
+                       0, 0, 0, 1)
+    return FreeCAD.Placement(m)
+
+
 def model_from_scene(scene: Scene, doc=None, name: str = "Building", where: str = "scene"):
-    """Build a FacetonModel holding the scene's facetons; returns the model (not recomputed)."""
-    if scene.groups or scene.presets:
-        # The scene format's groups belong to the groups issue; until the document layer
-        # maps them, refuse rather than silently dropping part of the building.
-        field_ = "groups" if scene.groups else "presets"
-        raise SceneError(f"{where}: {field_}: not supported by this version of the "
-                         f"document layer (facetons only)")
+    """Build a FacetonModel holding the scene's tree; returns the model (not recomputed)."""
+    from .bounding import Faceton, Group
+    from .bounding.transform import pose_from_dict
+
+    try:
+        tree = scene.tree(name)
+    except SceneError as e:
+        msg = str(e)
+        raise SceneError(msg.replace("scene: ", f"{where}: ", 1) if msg.startswith("scene: ")
+                         else msg) from None
     doc = doc or FreeCAD.ActiveDocument or FreeCAD.newDocument(name)
+    raw_presets = {p["name"]: p for p in scene.presets}
     with transaction(doc, "Load faceton scene"):
         model = make_model(name=name, ground=scene.ground, doc=doc)
-        for f in scene.facetons:
-            make_faceton(f.point, f.normal, parent=model, label=f.name)
+        facetons: Dict[str, object] = {}  # scene faceton name -> object
+
+        def build(node, parent):
+            if isinstance(node, Faceton):
+                obj = make_faceton(node.point, node.normal, parent=parent, label=node.name)
+                facetons[node.name] = obj
+                return obj
+            if node.preset is not None:
+                raw = raw_presets[node.name]
+                pose = pose_from_dict(raw["pose"]) if "pose" in raw else None
+                params = dict(raw.get("parameters", {}))
+                obj = make_preset(node.preset["kind"], None, None, parent=parent,
+                                  placement=_placement_of_pose(pose) if pose else
+                                  FreeCAD.Placement(), label=node.name, **params)
+                for m in obj.Group:
+                    facetons[m.Label] = m
+                return obj
+            members = [build(c, parent) for c in node.children]
+            return make_group(members, kernel=facetons[node.kernel], parent=parent,
+                              label=node.name)
+
+        for child in tree.children:
+            build(child, model)
     return model
 
 
@@ -53,7 +96,7 @@ def _doc_name(stem: str) -> str:
     return clean if not clean[0].isdigit() else "_" + clean
 
 
-def facetons_of(obj):
+def facetons_of(obj) -> List:
     """Every faceton object below ``obj`` (depth first, in tree order)."""
     out = []
     for child in obj.Group:
@@ -64,27 +107,72 @@ def facetons_of(obj):
     return out
 
 
+def _round(v, digits: int = 9):
+    """Drop the last bits of rotation round-off (e.g. 6.1e-17 for 0) so files diff cleanly."""
+    return tuple(0.0 if abs(c) < 1e-12 else round(c, digits) for c in v)
+
+
 def scene_from_model(model) -> Scene:
-    """The model's facetons as a :class:`Scene` (document coordinates, Labels as names)."""
+    """The model's tree as a :class:`Scene` (document coordinates, Labels as names)."""
     from .bounding import Faceton
 
     if not is_model(model):
         raise TypeError(f"{model.Name!r} is not a faceton model")
     used = set()
-    facetons = []
-    for obj in facetons_of(model):
-        name = obj.Label or obj.Name
-        if name in used:
-            name = f"{name}#{obj.Name}"
-        used.add(name)
-        p, n = point_normal(obj)
-        facetons.append(Faceton(name, _round(p), _round(n)))
-    return Scene(facetons=facetons, ground=float(model.Ground), units="mm")
+    names: Dict[str, str] = {}
+
+    def name_of(obj):
+        if obj.Name not in names:
+            n = obj.Label or obj.Name
+            if n in used:
+                n = f"{n}#{obj.Name}"
+            used.add(n)
+            names[obj.Name] = n
+        return names[obj.Name]
+
+    facetons, presets, groups = [], [], []
+
+    def walk(obj) -> str:
+        if is_faceton(obj):
+            p, n = point_normal(obj)
+            facetons.append(Faceton(name_of(obj), _round(p), _round(n)))
+            return name_of(obj)
+        if is_preset(obj):
+            pl = global_placement(obj)
+            q = pl.Rotation.Q
+            pname = name_of(obj)
+            for i, m in enumerate(c for c in obj.Group if is_faceton(c)):
+                names[m.Name] = f"{pname}.{i}"
+            params = preset_parameters(obj)
+            if "scale" in params and len(set(params["scale"])) == 1:
+                params["scale"] = params["scale"][0]
+            presets.append({"kind": obj.Preset, "name": pname,
+                            "pose": {"position": list(_round(pl.Base)),
+                                     "rotation": {"quaternion": list(_round(q))}},
+                            "parameters": params})
+            return pname
+        members = [walk(c) for c in obj.Group if is_faceton(c) or is_group(c)]
+        if is_model(obj):
+            return obj.Name
+        if not members:
+            return ""
+        kernel = obj.Kernel
+        entry = {"name": name_of(obj), "kernel": names.get(kernel.Name, "") if kernel else "",
+                 "members": [m for m in members if m]}
+        if not entry["kernel"]:
+            entry["kernel"] = next(n for n in _facetons_named(obj, names))
+        groups.append(entry)
+        return entry["name"]
+
+    walk(model)
+    return Scene(facetons=facetons, ground=float(model.Ground), units="mm",
+                 groups=groups, presets=presets)
 
 
-def _round(v, digits: int = 9):
-    """Drop the last bits of rotation round-off (e.g. 6.1e-17 for 0) so files diff cleanly."""
-    return tuple(0.0 if abs(c) < 1e-12 else round(c, digits) for c in v)
+def _facetons_named(obj, names):
+    for f in facetons_of(obj):
+        if f.Name in names:
+            yield names[f.Name]
 
 
 def export_scene(model, path: str) -> Scene:

@@ -44,8 +44,68 @@ class Node:
     kernel: Optional[str] = None
 
 
+PRESET_PARAMETERS = ("Scale", "Radius", "Segments", "Sweep")
+
+
+def preset_parameters(obj) -> dict:
+    """The generator parameters of a predefined group, from its properties."""
+    from ..bounding import presets
+
+    kind = obj.Preset
+    out = {}
+    for prop in presets.PARAMETERS[kind]:
+        name = prop.capitalize()
+        if name not in obj.PropertiesList:
+            continue
+        value = getattr(obj, name)
+        if name == "Scale":
+            out["scale"] = [float(value.x), float(value.y), float(value.z)]
+        elif name == "Segments":
+            out["segments"] = int(value)
+        else:
+            out[prop] = float(value)
+    return out
+
+
+def preset_local(obj):
+    """The predefined group's facetons in the group's own frame: (points, normals, kernel k)."""
+    from ..bounding import presets
+
+    g = presets.make_preset(obj.Preset, obj.Name, None, **preset_parameters(obj))
+    k = int(g.kernel.rsplit(".", 1)[1])
+    return [f.point for f in g.children], [f.normal for f in g.children], k
+
+
+def _preset_node(obj) -> Node:
+    """A predefined group's node: its facetons generated from its parameters.
+
+    The parameters are the truth: the member Faceton objects are the handles that
+    ``make.update_preset`` keeps in step with them, and they lend their Names to the
+    generated facetons (so the face map points at them) while their number matches.
+    """
+    points, normals, k = preset_local(obj)
+    pl = global_placement(obj)
+    members = [c for c in obj.Group if is_faceton(c)]
+    if len(members) == len(points):
+        names = [m.Name for m in members]
+    else:
+        names = [f"{obj.Name}.{i}" for i in range(len(points))]
+    children = []
+    for name, p, n in zip(names, points, normals):
+        gp = pl.multVec(FreeCAD.Vector(*p))
+        gn = pl.Rotation.multVec(FreeCAD.Vector(*n))
+        children.append(bounding.Faceton(name, (gp.x, gp.y, gp.z), (gn.x, gn.y, gn.z)))
+    return Node(obj.Name, children, names[k])
+
+
+def is_preset(obj) -> bool:
+    return bool(getattr(obj, "Preset", ""))
+
+
 def tree_of(obj) -> Node:
     """The subtree under a group or model, with facetons in document coordinates."""
+    if is_preset(obj):
+        return _preset_node(obj)
     children = []
     for child in obj.Group:
         if is_faceton(child):
@@ -64,13 +124,39 @@ def flatten(node) -> List["bounding.Faceton"]:
     return out
 
 
-def bound_tree(node: Node, ground: float) -> "bounding.Mesh":
-    """The one place where the document's tree is handed to the kernel.
+def _first_faceton(node: Node) -> Optional[str]:
+    for c in node.children:
+        name = _first_faceton(c) if isinstance(c, Node) else c.name
+        if name:
+            return name
+    return None
 
-    Until the kernel bounds group trees (``bounding.Group``), the tree is flattened and
-    bounded as plain facetons (section 5.1); afterwards this becomes ``bound(tree)``.
+
+def kernel_tree(node: Node, root: bool = True):
+    """``node`` as the kernel's :class:`bounding.Group` (None for an empty subgroup).
+
+    A subgroup without a Kernel link (cleared by the user) takes the first faceton of its
+    subtree, in tree order, as its kernel; empty subgroups are left out.
     """
-    return bounding.bound(flatten(node), ground=ground)
+    children = []
+    for c in node.children:
+        if isinstance(c, Node):
+            sub = kernel_tree(c, root=False)
+            if sub is not None:
+                children.append(sub)
+        else:
+            children.append(c)
+    if not children and not root:
+        return None
+    kernel = node.kernel
+    if not root and kernel is None:
+        kernel = _first_faceton(node)
+    return bounding.Group(node.name, tuple(children), kernel)
+
+
+def bound_tree(node: Node, ground: float) -> "bounding.Mesh":
+    """The one place where the document's tree is handed to the kernel (paper 5.2)."""
+    return bounding.bound(kernel_tree(node), ground=ground)
 
 
 def _local_mesh(mesh, placement):
@@ -99,6 +185,11 @@ class FacetonGroup:
     def set_properties(self, obj):
         add_property(obj, "App::PropertyLinkChild", "Kernel", "Group",
                      "The member faceton that is the group's handle (the paper's kernel)")
+        add_property(obj, "App::PropertyString", "Preset", "Group",
+                     "Kind of predefined group (dual, triple_beam, triple_corner, quad_pillar, "
+                     "cylinder); empty for a custom group", read_only=True)
+        if getattr(obj, "Preset", ""):
+            self.set_preset_properties(obj)
         add_property(obj, "App::PropertyStringList", "FaceFacetons", "Result",
                      "Per face of Shape (Face1 first): Name of the faceton that owns it",
                      read_only=True)
@@ -110,6 +201,29 @@ class FacetonGroup:
                      "Every shell of the mesh is closed", read_only=True)
         add_property(obj, "App::PropertyFloat", "Volume", "Result",
                      "Total volume of the closed shells, mm^3", read_only=True)
+
+    def set_preset_properties(self, obj):
+        """The generator's parameters, for predefined groups only (see bounding.presets)."""
+        from ..bounding import presets
+
+        kind = obj.Preset
+        allowed = presets.PARAMETERS[kind]
+        s = presets.DEFAULTS["scale"]
+        add_property(obj, "App::PropertyVector", "Scale", "Preset",
+                     "Nominal size of the feature along local x, y, z (mm)",
+                     FreeCAD.Vector(s, s, s))
+        add_property(obj, "App::PropertyLength", "Radius", "Preset",
+                     "Cylinder radius; for other kinds the radius of the member disks (mm)",
+                     presets.CYLINDER_RADIUS if kind == "cylinder" else presets.DEFAULTS["radius"])
+        add_property(obj, "App::PropertyInteger", "Segments", "Preset",
+                     "Number of facetons approximating the cylinder (3 to 256)",
+                     presets.DEFAULTS["segments"])
+        if "segments" not in allowed:
+            obj.setEditorMode("Segments", 1)
+        if "sweep" in allowed:
+            add_property(obj, "App::PropertyAngle", "Sweep", "Preset",
+                         "Angle the cylinder's facetons cover, centred on local +x (degrees)",
+                         presets.DEFAULTS["sweep"])
 
     def onDocumentRestored(self, obj):
         self.Type = self.__class__.Type

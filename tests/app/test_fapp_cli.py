@@ -44,25 +44,30 @@ class TestBuild(CliTestCase):
                           "figure2_house.step", "report.json"])
         with open(os.path.join(out, "report.json")) as fh:
             report = json.load(fh)
-        with open(src) as fh:
-            names = [f["name"] for f in json.load(fh)["facetons"]]
+        from FacetonWorkbench.bounding.scene import load_scene
+        names = [f.name for f in load_scene(src).tree().facetons()]
+        self.assertIn("curved_roof.0", names)  # the cylinder preset's facetons
         self.assertEqual(sorted(report["facetons"]), sorted(names))
         for name, entry in report["facetons"].items():
             self.assertGreater(entry["area"], 0.0, name)
             self.assertGreaterEqual(entry["faces"], 1, name)
-        self.assertEqual(len(report["shells"]), 1)
-        shell = report["shells"][0]
-        self.assertTrue(shell["closed"])
-        self.assertEqual(shell["faces"], sum(e["faces"] for e in report["facetons"].values()))
+        self.assertEqual(len(report["shells"]), 2)  # the house and the pillar
+        self.assertTrue(all(s["closed"] for s in report["shells"]))
+        self.assertEqual(sum(s["faces"] for s in report["shells"]),
+                         sum(e["faces"] for e in report["facetons"].values()))
         self.assertEqual(report["open_edges"], 0)
+        volumes = sorted(s["volume"] for s in report["shells"])
+        self.assertAlmostEqual(volumes[0], 500 * 500 * 2800.0, delta=1.0)  # the pillar
         for stage in ("load", "document", "recompute", "solids", "bim", "ifc", "step", "fcstd",
                       "png"):
             self.assertIn(stage, report["timings_ms"])
         # the files hold what the report says
-        [element] = bim.read_ifc(os.path.join(out, "figure2_house.ifc"))
-        self.assertAlmostEqual(element["volume"] / shell["volume"], 1.0, delta=1e-3)
-        [step_volume] = bim.read_step(os.path.join(out, "figure2_house.step"))
-        self.assertAlmostEqual(step_volume / shell["volume"], 1.0, delta=1e-9)
+        elements = bim.read_ifc(os.path.join(out, "figure2_house.ifc"))
+        self.assertEqual(len(elements), 2)
+        for e, v in zip(sorted(x["volume"] for x in elements), volumes):
+            self.assertAlmostEqual(e / v, 1.0, delta=1e-3)
+        for s, v in zip(sorted(bim.read_step(os.path.join(out, "figure2_house.step"))), volumes):
+            self.assertAlmostEqual(s / v, 1.0, delta=1e-9)
         with open(os.path.join(out, "figure2_house.png"), "rb") as fh:
             png = fh.read()
         self.assertTrue(png.startswith(PNG_MAGIC))
@@ -73,11 +78,13 @@ class TestBuild(CliTestCase):
             "from FacetonWorkbench.objects import is_model\n"
             "d = FreeCAD.openDocument(os.environ['F'])\n"
             "m = [o for o in d.Objects if is_model(o)][0]\n"
-            "print('RESULT ' + json.dumps([m.Volume, len(m.Group), m.Shape.isClosed()]))\n",
+            "print('RESULT ' + json.dumps([m.Volume, len(m.Group), m.Shape.ShapeType == 'Shell',\n"
+            "      [s.isClosed() for s in m.Shape.Shells]]))\n",
             F=os.path.join(out, "figure2_house.FCStd"))
-        self.assertAlmostEqual(res[0], shell["volume"], delta=1.0)
-        self.assertEqual(res[1], len(names))
-        self.assertTrue(res[2])
+        self.assertAlmostEqual(res[0], sum(volumes), delta=1.0)
+        self.assertEqual(res[1], 5 + 1 + 1)  # five facetons, the curved roof, the pillar group
+        self.assertFalse(res[2])  # two shells: a compound ...
+        self.assertEqual(res[3], [True, True])  # ... of two closed ones
 
     def test_ifc_type_option(self):
         out = os.path.join(self.tmp, "o")

@@ -105,12 +105,41 @@ class TestSceneDocument(DocTestCase):
         self.assertAlmostEqual(roof.point[2], 3000.0)
         self.assertEqual(len(scene.facetons), len(BOX))
 
-    def test_unsupported_groups_in_a_scene_are_refused_whole(self):
-        data = scene_dict()
-        data["groups"] = [{"name": "g", "children": ["west"]}]
-        scene = scene_from_dict(data, "g.json")
+    def test_groups_and_presets_to_document_and_back(self):
+        from FacetonWorkbench.objects.group import is_preset
+        src = os.path.join(fapp_util.EXAMPLES, "figure2_house.json")
+        model = docio.open_scene(src, self.doc)
+        self.doc.recompute()
+        self.assertEqual(self.doc.UndoCount, 1)
+        by_label = {o.Label: o for o in self.doc.Objects}
+        roof, pillar, group = by_label["curved_roof"], by_label["pillar"], by_label["pillar_group"]
+        self.assertTrue(is_preset(roof) and roof.Preset == "cylinder")
+        self.assertEqual((int(roof.Segments), float(roof.Radius)), (6, 4200.0))
+        self.assertEqual([m.Label for m in roof.Group], [f"curved_roof.{k}" for k in range(6)])
+        self.assertIn(pillar, group.Group)
+        self.assertIs(group.Kernel, by_label["pillar.0"])
+        self.assertTrue(model.Closed)
+        original = load_scene(src)
+        path = os.path.join(self.tmp, "back.json")
+        docio.export_scene(model, path)
+        back = load_scene(path)
+        a = {f.name: f for f in original.tree().facetons()}
+        b = {f.name: f for f in back.tree().facetons()}
+        self.assertEqual(sorted(a), sorted(b))
+        for name in a:
+            for x, y in zip(a[name].point + a[name].normal, b[name].point + b[name].normal):
+                self.assertAlmostEqual(x, y, places=5, msg=name)
+        self.assertEqual(sorted(p["name"] for p in back.presets), ["curved_roof", "pillar"])
+        self.assertEqual(back.groups, [{"name": "pillar_group", "kernel": "pillar.0",
+                                        "members": ["pillar", "pillar_cap", "pillar_base"]}])
+
+    def test_bad_group_in_a_scene_is_refused_whole(self):
+        from FacetonWorkbench.bounding.scene import Scene
+        good = scene_from_dict(scene_dict(), "g.json")
+        scene = Scene(good.facetons, 0.0, "mm",
+                      groups=[{"name": "g", "kernel": "east", "members": ["west"]}])
         n = len(self.doc.Objects)
         with self.assertRaises(SceneError) as ctx:
             docio.model_from_scene(scene, self.doc, where="g.json")
-        self.assertIn("g.json: groups", str(ctx.exception))
+        self.assertIn("g.json: groups[0].kernel", str(ctx.exception))
         self.assertEqual(len(self.doc.Objects), n)

@@ -135,7 +135,8 @@ class TestShellComponents(unittest.TestCase):
         ]
         for name in ("box_house.json", "l_house.json", "figure2_house.json"):
             scene = load_scene(os.path.join(fapp_util.EXAMPLES, name))
-            meshes.append(bound(scene.facetons, ground=scene.ground))
+            meshes.append(bound(scene.tree(), ground=scene.ground))
+        self.assertEqual(len(meshes[-1].shells), 2)  # the figure-2 house and its pillar
         for mesh in meshes:
             fast = shapes.shell_components(mesh)
             slow = mesh.shells

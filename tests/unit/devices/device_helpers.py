@@ -84,3 +84,32 @@ def approx_tuple(a, b, tol=1e-6):
 def same_rotation(a, b, tol=1e-6):
     d = abs(sum(x * y for x, y in zip(a, b)))
     return d >= 1.0 - tol
+
+
+def run_as_nobody(code, *args):
+    """Run ``code`` with /usr/bin/python3 as user and group 65534 (nobody), with a copy of
+    the devices package in a world-readable folder (the checkout itself may sit under a
+    root-only home). Returns the CompletedProcess."""
+    import shutil
+    import subprocess
+    import tempfile
+    tmp = tempfile.mkdtemp(prefix="faceton-nobody-")
+    try:
+        os.chmod(tmp, 0o755)
+        pkg = os.path.join(tmp, "FacetonWorkbench")
+        os.mkdir(pkg)
+        shutil.copy(os.path.join(ROOT, "FacetonWorkbench", "__init__.py"), pkg)
+        shutil.copytree(os.path.join(ROOT, "FacetonWorkbench", "devices"),
+                        os.path.join(pkg, "devices"),
+                        ignore=shutil.ignore_patterns("__pycache__"))
+        for d, dirs, files in os.walk(tmp):
+            for n in dirs:
+                os.chmod(os.path.join(d, n), 0o755)
+            for n in files:
+                os.chmod(os.path.join(d, n), 0o644)
+        return subprocess.run([sys.executable, "-c", code, *args], capture_output=True,
+                              text=True, timeout=60, user=65534, group=65534, cwd=tmp,
+                              env={"PATH": "/usr/bin:/bin", "PYTHONPATH": tmp,
+                                   "PYTHONDONTWRITEBYTECODE": "1"})
+    finally:
+        shutil.rmtree(tmp, ignore_errors=True)

@@ -21,7 +21,8 @@ from FacetonWorkbench.devices.hid_source import (SPACEMICE, UDEV_RULE, RecordedH
                                                  map_axes, not_found_message, parse_report,
                                                  processes_holding, write_hidlog)
 from FacetonWorkbench.devices.pose import qangle, quat_from_axis_angle, rotate
-from device_helpers import ROOT, SESSIONS, Collector, approx_tuple, same_rotation, wait_for
+from device_helpers import (SESSIONS, Collector, approx_tuple, run_as_nobody, same_rotation,
+                            wait_for)
 
 
 def r3(rid, a, b, c):
@@ -294,11 +295,10 @@ def fake_node():
 
 @pytest.mark.skipif(os.geteuid() != 0, reason="needs root to run a check as another user")
 def test_permission_denied_is_told_apart_and_shows_the_udev_rule(fake_node):
-    code = ("import sys; sys.path.insert(0, sys.argv[1]);"
-            "from FacetonWorkbench.devices.hid_source import diagnose_open_failure as d;"
-            "e = d(sys.argv[2], 'SpaceMouse Compact'); print(type(e).__name__); print(e)")
-    out = subprocess.run([sys.executable, "-c", code, ROOT, fake_node], capture_output=True,
-                         text=True, timeout=30, user=65534, group=65534)
+    code = ("import sys\n"
+            "from FacetonWorkbench.devices.hid_source import diagnose_open_failure as d\n"
+            "e = d(sys.argv[1], 'SpaceMouse Compact'); print(type(e).__name__); print(e)")
+    out = run_as_nobody(code, fake_node)
     kind, _, msg = out.stdout.partition("\n")
     assert kind == "DevicePermissionError", out
     assert f"permission denied opening SpaceMouse Compact at {fake_node}" in msg

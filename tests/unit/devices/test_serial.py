@@ -9,7 +9,7 @@ import pytest
 
 from FacetonWorkbench.devices import ConfigError, PoseStream, open_source
 from FacetonWorkbench.devices.pose import qnormalize
-from device_helpers import ROOT, Collector, Pty, approx_tuple, same_rotation, wait_for
+from device_helpers import Collector, Pty, approx_tuple, run_as_nobody, same_rotation, wait_for
 
 S = 0.7071067811865476
 
@@ -99,12 +99,15 @@ def test_silent_port_with_long_timeout_still_stops(pty):
 
 
 def test_init_string_is_sent_on_connect(pty):
-    src = open_source(f"serial:{pty.path}?format=fastrak&init=C")
+    # the Fastrak set-up from docs/devices.md: output list 2,11 then continuous mode
+    src = open_source(f"serial:{pty.path}?format=fastrak&init=O1,2,11,1%0DC")
     try:
         src.start()
         assert src.wait_connected(5)
-        assert wait_for(lambda: _readable(pty.master))
-        assert os.read(pty.master, 16) == b"C"
+        got = b""
+        while len(got) < 11 and wait_for(lambda: _readable(pty.master)):
+            got += os.read(pty.master, 64)
+        assert got == b"O1,2,11,1\rC"
     finally:
         assert src.stop()
 
@@ -192,12 +195,10 @@ def test_port_held_by_another_program(pty):
 @pytest.mark.skipif(os.geteuid() != 0, reason="needs root to run a check as another user")
 def test_permission_denied_names_the_fix(pty):
     os.chmod(pty.path, 0o600)
-    code = ("import sys; sys.path.insert(0, sys.argv[1]);"
-            "from FacetonWorkbench.devices.serial_source import SerialSource, classify_serial_error;"
-            "import serial\n"
-            "try:\n serial.Serial(sys.argv[2])\n"
-            "except serial.SerialException as e:\n print(classify_serial_error(sys.argv[2], e))")
-    out = subprocess.run([sys.executable, "-c", code, ROOT, pty.path], capture_output=True,
-                         text=True, timeout=30, user=65534, group=65534)
+    code = ("import sys, serial\n"
+            "from FacetonWorkbench.devices.serial_source import classify_serial_error\n"
+            "try:\n serial.Serial(sys.argv[1])\n"
+            "except serial.SerialException as e:\n print(classify_serial_error(sys.argv[1], e))")
+    out = run_as_nobody(code, pty.path)
     assert out.stdout.startswith(f"permission denied on {pty.path}"), out
     assert "dialout" in out.stdout

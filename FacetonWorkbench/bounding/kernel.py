@@ -354,18 +354,22 @@ class State:
         ln = math.sqrt(wx * wx + wy * wy + wz * wz)
         if ln <= s.merge:
             return False  # coincident points: duplicates do not interact
+        wx, wy, wz = wx / ln, wy / ln, wz / ln
+        mid = 0.5 * ((pi[0] + pj[0]) * wx + (pi[1] + pj[1]) * wy + (pi[2] + pj[2]) * wz)
         polys = {i: self.poly(i), j: self.poly(j)}
+        sides = {a: P.signed(polys[a][0], wx, wy, wz, mid, sign)
+                 for a, sign in ((i, -1.0), (j, 1.0))}
+        # neither polygon crosses the bisector: they cannot overlap, nothing to split
+        if min(sides[i]) >= -s.eps and min(sides[j]) >= -s.eps:
+            return False
         other = polys[j][0] if dot > 0 else polys[j][0][::-1]
         if P.overlap_area(polys[i][0], other, ni, s.eps, s.merge) <= s.merge ** 2:
             return False  # the polygons must share positive area
-        wx, wy, wz = wx / ln, wy / ln, wz / ln
-        mid = 0.5 * ((pi[0] + pj[0]) * wx + (pi[1] + pj[1]) * wy + (pi[2] + pj[2]) * wz)
         changed = False
-        for a, sign, partner in ((i, -1.0, j), (j, 1.0, i)):
+        for a, partner in ((i, j), (j, i)):
             poly, labs = polys[a]
-            sa = P.signed(poly, wx, wy, wz, mid, sign)
-            if min(sa) < -s.eps:
-                self._store(a, *P.clip(poly, labs, sa, partner, s.eps, s.merge))
+            if min(sides[a]) < -s.eps:
+                self._store(a, *P.clip(poly, labs, sides[a], partner, s.eps, s.merge))
                 changed = True
         return changed
 
@@ -522,9 +526,11 @@ def _screen(state: State, ii: np.ndarray, jj: np.ndarray, dist: np.ndarray) -> n
     u = np.cross(Na, Nb)
     ln = np.linalg.norm(u, axis=1)
     parallel = ln < PARALLEL
-    # parallel pairs can only interact when coplanar: settled by the scalar path
+    # parallel pairs can only interact when coplanar (settled by the scalar path)
     exact = close & ~parallel
-    res = close & parallel
+    same_side = np.einsum("ij,ij->i", Na, Nb) > 0
+    coplanar = np.abs(s.D[a] - np.where(same_side, s.D[b], -s.D[b])) <= s.eps
+    res = close & parallel & coplanar
     if exact.any():
         e = np.nonzero(exact)[0]
         ue = u[e] / ln[e, None]

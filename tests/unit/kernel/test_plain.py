@@ -268,3 +268,37 @@ def test_scene_round_trip_and_units(tmp_path):
     again = load_scene(out)
     assert again.facetons == sc.facetons and again.units == "mm"
     assert [p.name for p in tmp_path.iterdir() if p.name.startswith(".tmp")] == []
+
+
+def test_t_junction_by_a_second_faceton_behind_the_crossing_wall():
+    # paper 5.1: a plane stops at its first intersection; a T-junction is made by placing
+    # another faceton on the other side of the intersection
+    F = Faceton
+    a = F("A", (-3000, 0, 1500), (0, -1, 0))
+    b = F("B", (0, 2000, 1500), (1, 0, 0))
+    alone = bound([a, b])
+    xs = alone.vertices[list(alone.faces[alone.faces_of("A")[0]]), 0]
+    assert xs.max() == pytest.approx(0.0, abs=1e-6)  # A stops at B
+    a2 = F("A2", (3000, 0, 1500), (0, -1, 0))
+    tee = bound([a, a2, b])
+    check_mesh(tee, [a, a2, b])
+    x_a = tee.vertices[list(tee.faces[tee.faces_of("A")[0]]), 0]
+    x_a2 = tee.vertices[list(tee.faces[tee.faces_of("A2")[0]]), 0]
+    y_b = tee.vertices[list(tee.faces[tee.faces_of("B")[0]]), 1]
+    assert x_a.max() == pytest.approx(0.0, abs=1e-6) and x_a2.min() == pytest.approx(0.0, abs=1e-6)
+    assert y_b.min() == pytest.approx(0.0, abs=1e-6)  # B keeps its point's side of the wall
+    # the three faces meet along one line: a non-manifold edge, reported as such
+    assert len(tee.nonmanifold_edges) == 1
+
+
+def test_open_boundary_and_box_faces_are_reported():
+    # two walls meeting at a corner and nothing else: every face reaches the scene box,
+    # every edge but the corner is open, and the corner edge names both facetons
+    F = Faceton
+    fs = [F("south", (2000, 0, 1500), (0, -1, 0)), F("west", (0, 2000, 1500), (-1, 0, 0))]
+    m = bound(fs)
+    assert sorted(m.box_faces) == [0, 1]
+    assert len(m.open_edges) == 6  # each face: 4 edges, one shared
+    for fi, o in enumerate(m.owners):
+        other = "west" if o == "south" else "south"
+        assert other in m.edge_sources[fi] and "ground" in m.edge_sources[fi] and "" in m.edge_sources[fi]

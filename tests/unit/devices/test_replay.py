@@ -96,3 +96,28 @@ def test_bad_session_files_name_the_line(tmp_path, text, what):
 def test_missing_session_file(tmp_path):
     with pytest.raises(DeviceNotFound, match="does not exist"):
         open_source(f"replay:{tmp_path}/none.jsonl")
+
+
+def test_shipped_demo_session_carries_a_faceton():
+    """examples/sessions/demo-hand.jsonl: grab, carry 300 mm along +X turning 90 degrees,
+    release, place; replayed 10x faster through a clutch."""
+    import math
+    import os
+    from FacetonWorkbench.devices import Clutch, Pose
+    from device_helpers import SESSIONS
+    src = open_source(f"replay:{os.path.join(SESSIONS, 'demo-hand.jsonl')}?speed=10")
+    clutch = Clutch(Pose((5000.0, 0.0, 0.0)))
+    events = Collector()
+    stream = PoseStream(src, None, rate_hz=1000, clutch=clutch, on_event=events).start()
+    try:
+        assert wait_for(lambda: src.status().state == "finished", 10)
+        assert wait_for(lambda: len(events) == 4)
+        assert [(e.button, e.pressed, e.action) for e in events.items] == [
+            (0, True, "hold"), (0, False, "hold"), (1, True, "place"), (1, False, "place")]
+        obj = clutch.object_pose()
+        assert not clutch.grabbed
+        assert obj.position[0] == pytest.approx(5300.0, abs=15.0)
+        assert abs(obj.position[2]) < 1e-6
+        assert same_rotation(obj.rotation, quat_from_axis_angle((0, 0, 1), math.pi / 2), 1e-3)
+    finally:
+        assert stream.stop()

@@ -29,7 +29,7 @@ import os
 import time
 
 from .errors import ConfigError, DeviceBusy, DeviceDisconnected, DeviceNotFound, \
-    DevicePermissionError, FormatError
+    DevicePermissionError
 from .diagnostics import processes_holding
 from .formats import MAX_LINE, Decoder
 from .source import Source
@@ -154,11 +154,10 @@ class SerialSource(Source):
             ser.cancel_read()
 
     def _read_loop(self, ser) -> None:
-        decode = self.decoder.decode
+        decoder = self.decoder
         framer = self._framer
         lineno = 0
         stopping = self._stopping
-        name = self.name
         while not stopping.is_set():
             try:
                 waiting = ser.in_waiting
@@ -178,20 +177,12 @@ class SerialSource(Source):
                                           f"{line[:16]!r}...")
                     continue
                 try:
-                    r = decode(line.decode("ascii"), now, where, name, self._buttons)
+                    text = line.decode("ascii")
                 except UnicodeDecodeError:
                     self._count_malformed(f"{where}: not ASCII text {line[:24]!r} (wrong baud "
                                           "rate?)")
                     continue
-                except FormatError as e:
-                    self._count_malformed(str(e))
-                    continue
-                if r is None:
-                    continue
-                pose, b = r
-                if b is not None:
-                    self._set_buttons(b, now)
-                self._publish(pose)
+                self._ingest(decoder, text, now, where)
 
 
 def classify_serial_error(port: str, exc: Exception):

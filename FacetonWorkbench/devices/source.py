@@ -28,7 +28,7 @@ import time
 from dataclasses import dataclass
 from typing import Optional
 
-from .errors import DeviceError
+from .errors import DeviceError, FormatError
 from .pose import Pose, button_events
 
 # States a source can be in (``Status.state``).
@@ -211,6 +211,21 @@ class Source:
                 s.on_pose(pose)
             except Exception as e:   # a broken sink must not stop the reader
                 self._error(f"{self.name}: sink {type(s).__name__} raised {e!r}")
+
+    def _ingest(self, decoder, record, timestamp: float, where: str) -> None:
+        """Decode one record (a ``formats.Decoder``) and publish its pose and buttons; a bad
+        record is counted as malformed, with its message, and dropped."""
+        try:
+            r = decoder.decode(record, timestamp, where, self.name, self._buttons)
+        except FormatError as e:
+            self._count_malformed(str(e))
+            return
+        if r is None:
+            return
+        pose, b = r
+        if b is not None:
+            self._set_buttons(b, timestamp)
+        self._publish(pose)
 
     def _set_buttons(self, mask: int, timestamp: float) -> None:
         """Record the button bitmask; emits one event per changed button."""

@@ -22,7 +22,7 @@ import socket
 import time
 from typing import Optional
 
-from .errors import ConfigError, DeviceBusy, DeviceNotFound, DevicePermissionError, FormatError
+from .errors import ConfigError, DeviceBusy, DeviceNotFound, DevicePermissionError
 from .formats import MAX_DATAGRAM, Decoder
 from .source import Source
 
@@ -84,12 +84,11 @@ class UdpSource(Source):
                 pass
 
     def _read_loop(self, s) -> None:
-        decode = self.decoder.decode
+        decoder = self.decoder
         is_line = self.decoder.spec.kind == "line"
         buf = bytearray(MAX_DATAGRAM + 1)
         view = memoryview(buf)
         stopping = self._stopping
-        name = self.name
         while not stopping.is_set():
             try:
                 n, addr = s.recvfrom_into(buf)
@@ -110,18 +109,10 @@ class UdpSource(Source):
             data = bytes(view[:n])
             records = data.splitlines() if is_line else (data,)
             for rec in records:
-                try:
-                    r = decode(rec.decode("ascii") if is_line else rec, now, where, name,
-                               self._buttons)
-                except UnicodeDecodeError:
-                    self._count_malformed(f"{where}: not ASCII text")
-                    continue
-                except FormatError as e:
-                    self._count_malformed(str(e))
-                    continue
-                if r is None:
-                    continue
-                pose, b = r
-                if b is not None:
-                    self._set_buttons(b, now)
-                self._publish(pose)
+                if is_line:
+                    try:
+                        rec = rec.decode("ascii")
+                    except UnicodeDecodeError:
+                        self._count_malformed(f"{where}: not ASCII text")
+                        continue
+                self._ingest(decoder, rec, now, where)

@@ -18,8 +18,11 @@ scheme             target                                       options
 =================  ===========================================  ==========================
 
 Unknown schemes, options and bad values raise ``ConfigError`` naming the URL, the option
-and what was expected. Device trouble (absent, permission, busy) is *not* raised here; it
-shows in ``status()`` once the source is started, and clears when the device appears.
+and what was expected; a missing ``python3-hid`` or ``python3-serial`` module raises
+``DeviceNotFound`` / ``ConfigError`` saying which package to install; a replay file is read
+here, so a missing or malformed one raises (``DeviceNotFound`` / ``FormatError`` with the
+line). Device trouble (absent, permission, busy) is *not* raised; it shows in ``status()``
+once the source is started, and clears by itself when the device appears.
 """
 
 from __future__ import annotations

@@ -461,6 +461,7 @@ class _Cut:
     __slots__ = ("fa", "fb", "x0", "u", "t0", "t1", "key", "A", "B", "ut")
 
     def __init__(self, fa, fb, x0, u, t0, t1):
+        t0, t1 = float(t0), float(t1)
         self.fa, self.fb, self.x0, self.u, self.t0, self.t1 = fa, fb, x0, u, t0, t1
         base = float(u @ x0)
         mid = x0 + u * (0.5 * (t0 + t1) - base)
@@ -558,10 +559,20 @@ class _Pieces:
                               else (f[(i + 1) % m], f[i])) for i in range(m)]
             by_face[fi] = [len(self.pieces)]
             self.pieces.append([list(f), labs, list(U.src[fi]), fi])
+        # cuts of one face by one partner plane (several faces of the partner faceton, e.g.
+        # pieces left by an earlier pair) share a line: ``line_group[k]`` lists them
+        self.line_group: Dict[int, List[int]] = {}
         for fi, ks in self.face_cuts.items():
             ks.sort(key=lambda k: cuts[k].key)
             for k in ks:
                 self._apply(fi, k, by_face)
+            groups: Dict[int, List[int]] = defaultdict(list)
+            for k in ks:
+                groups[other_owner[k]].append(k)
+            for g in groups.values():
+                for k in g:
+                    self.line_group[k] = g
+                self._mark_ends(fi, g, by_face)
         self.by_face = by_face
         self._insert_breaks()
 
@@ -595,7 +606,9 @@ class _Pieces:
         by_face[fi] = out
 
     def _vertex(self, lab, k, a, b, sa, sb, n, d):
-        key = (lab, k)
+        # keyed by the cutting *plane*: pieces of neighbouring faces cut by the same plane
+        # (two intersections k with one partner faceton) share the vertex on their edge
+        key = (lab, self.other_owner[k])
         vid = self.cache.get(key)
         if vid is not None:
             return vid
@@ -642,6 +655,44 @@ class _Pieces:
             sides.append((o_ids, o_labs, o_src))
         return sides[0], sides[1]
 
+    def _mark_ends(self, fi, g, by_face):
+        """Put a vertex on the cut edges at every end of the intersections in ``g`` (one
+        line), so that each piece edge on the line lies within one S or outside all."""
+        merge = self.ctx.merge
+        u = self.cuts[g[0]].ut
+        ends = sorted(t for k in g for t in (self.cuts[k].t0, self.cuts[k].t1))
+        uniq = []
+        for t in ends:
+            if not uniq or t - uniq[-1] > merge:
+                uniq.append(t)
+        labels = {("k", k) for k in g}
+        for pi in by_face[fi]:
+            ids, labs = self.pieces[pi][0], self.pieces[pi][1]
+            m = len(ids)
+            for i in range(m):
+                lab = labs[i]
+                if lab not in labels:
+                    continue
+                pa, pb = self.V[ids[i]], self.V[ids[(i + 1) % m]]
+                ta, tb = _dot(pa, u), _dot(pb, u)
+                lo, hi = (ta, tb) if ta < tb else (tb, ta)
+                for t in uniq:
+                    if lo + merge < t < hi - merge:
+                        key = (lab, "end", int(round(t / merge)))
+                        if key in self.cache:
+                            continue
+                        # a vertex already made on this line there (by a crossing cut) is
+                        # inserted into this edge by _insert_breaks
+                        if any(abs(_dot(self.V[x], u) - t) <= merge for x in self.breaks.get(lab, ())):
+                            continue
+                        w = (t - ta) / (tb - ta)
+                        x = (pa[0] + (pb[0] - pa[0]) * w, pa[1] + (pb[1] - pa[1]) * w,
+                             pa[2] + (pb[2] - pa[2]) * w)
+                        vid = len(self.V)
+                        self.V.append(x)
+                        self.cache[key] = vid
+                        self.breaks[lab].append(vid)
+
     def _direction(self, lab):
         if lab[0] == "e":
             p, q = np.asarray(self.V[lab[1]]), np.asarray(self.V[lab[2]])
@@ -678,8 +729,12 @@ class _Pieces:
                         inner.append((tx, x))
                 if inner:
                     inner.sort(reverse=ta > tb)
-                    for _, x in inner:
+                    last = ta
+                    for tx, x in inner:
+                        if abs(tx - last) <= tol:
+                            continue  # one vertex per place
                         n_ids.append(x); n_labs.append(labs[i]); n_src.append(srcs[i])
+                        last = tx
             piece[0], piece[1], piece[2] = n_ids, n_labs, n_src
 
 
@@ -780,11 +835,12 @@ class _Graph:
             for pi, i in users:
                 lab = pc.pieces[pi][1][i]
                 if lab[0] == "k":
-                    ov, within = on_cut(lab[1], a, b)
-                    if ov > merge:
-                        self.touch[pi].add(lab[1])
-                        if within:
-                            barrier = lab[1]
+                    for k in pc.line_group[lab[1]]:
+                        ov, within = on_cut(k, a, b)
+                        if ov > merge:
+                            self.touch[pi].add(k)
+                            if within:
+                                barrier = k
             if len(users) < 2:
                 continue
             va, vb = V[a], V[b]

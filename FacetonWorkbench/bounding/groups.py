@@ -433,9 +433,10 @@ def _bound_node(ctx: _Context, g: Group) -> Mesh:
             units.append(_Unit(ctx, m, [ctx.index[c.kernel]], False, c.name,
                                [ctx.index[f.name] for f in c.facetons()]))
     t = time.perf_counter()
+    only = m if len(units) == 1 else None
     units.sort(key=lambda u: u.rank)
     if len(units) == 1:
-        mesh = _assemble(ctx, units, [])
+        mesh = only  # one child: its mesh is the group's mesh, unchanged
     else:
         pairs = []
         for a in range(len(units)):

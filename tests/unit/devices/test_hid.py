@@ -225,7 +225,7 @@ def test_recorded_compact_session_through_the_source():
             [(0, True, "hold"), (0, False, "hold")]
         n = src.status().samples
         assert n > 20          # poses were produced while the device was silent
-        assert wait_for(lambda: stream.latest() == final or stream.latest().position == final.position)
+        assert wait_for(lambda: getattr(stream.latest(), "position", None) == final.position)
     finally:
         assert stream.stop()
 

@@ -41,7 +41,7 @@ from typing import Optional
 
 from .errors import ConfigError, DeviceBusy, DeviceDisconnected, DeviceNotFound, \
     DevicePermissionError
-from .pose import IDENTITY, Pose, qmul, qnormalize, quat_from_rotvec
+from .pose import IDENTITY, Pose, qmul, qnormalize, quat_from_rotvec, rotate
 from .diagnostics import processes_holding
 from .source import Source
 
@@ -197,6 +197,11 @@ class SpaceMouseIntegrator:
     return True when the pose changed. Translation is applied in the world frame;
     rotation is the world-frame angular velocity (``q <- dq * q``), so turning the cap about
     its vertical axis turns the object about world Z whatever its current attitude.
+
+    ``view`` (a unit quaternion, default identity = FreeCAD's front view) turns the cap's
+    axes before they act: a GUI that sets it to the camera's rotation makes "push away"
+    mean "into the screen" in any view. It is read at every step, so changing it from
+    another thread (one reference assignment) takes effect even while the device is silent.
     """
 
     def __init__(self, settings: Optional[SpaceMouseSettings] = None):
@@ -206,7 +211,8 @@ class SpaceMouseIntegrator:
         self.rotation = IDENTITY
         self.buttons = 0
         self._t: Optional[float] = None
-        self._vel = (0.0,) * 6   # mm/s and rad/s in FreeCAD's frame
+        self._vel = (0.0,) * 6   # mm/s and rad/s along the cap's axes (front view)
+        self.view = IDENTITY
 
     @property
     def moving(self) -> bool:
@@ -231,12 +237,15 @@ class SpaceMouseIntegrator:
         if dt == 0.0:
             return False
         v = self._vel
+        view = self.view
+        t = (v[0], v[1], v[2]) if view == IDENTITY else rotate(view, v[:3])
         p = self.position
-        p[0] += v[0] * dt
-        p[1] += v[1] * dt
-        p[2] += v[2] * dt
+        p[0] += t[0] * dt
+        p[1] += t[1] * dt
+        p[2] += t[2] * dt
         if v[3] or v[4] or v[5]:
-            dq = quat_from_rotvec(v[3] * dt, v[4] * dt, v[5] * dt)
+            w = (v[3], v[4], v[5]) if view == IDENTITY else rotate(view, v[3:])
+            dq = quat_from_rotvec(w[0] * dt, w[1] * dt, w[2] * dt)
             self.rotation = qnormalize(qmul(dq, self.rotation))
         return True
 
@@ -513,6 +522,10 @@ class SpaceMouseSource(Source):
 
     def _finite(self) -> bool:
         return isinstance(self._given, RecordedHidDevice) and not self._given.hold
+
+    def set_view(self, rotation) -> None:
+        """Make the cap's axes follow a camera rotation (unit quaternion); any thread."""
+        self.integrator.view = qnormalize(rotation, "view rotation")
 
     def _connect(self):
         if self._given is not None:

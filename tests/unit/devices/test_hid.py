@@ -326,3 +326,22 @@ def test_libusb_paths_are_checked_through_their_usb_node():
     assert usb_node_for("garbage") is None
     e = diagnose_open_failure("0063:00ff:00", "SpaceMouse Pro")      # bus 99: not there
     assert type(e).__name__ == "DeviceNotFound" and "/dev/bus/usb/099/255" in str(e)
+
+
+def test_view_rotation_turns_the_caps_axes():
+    s = SpaceMouseSettings(deadzone=0, speed=350.0, turn=90.0, max_step=1.0)
+    m = SpaceMouseIntegrator(s)
+    # a camera looking along -X (turned 90 degrees about Z from the front view)
+    m.view = quat_from_axis_angle((0, 0, 1), math.pi / 2)
+    m.feed(parse_report(r6(350, 0, 0, 0, 0, 0)), 0.0)       # push right
+    m.advance(1.0)
+    assert approx_tuple(m.position, (0, 350, 0), 1e-9)       # right on screen = world +Y
+    m.view = (1.0, 0.0, 0.0, 0.0)                            # changed while the cap is held
+    m.advance(2.0)
+    assert approx_tuple(m.position, (350, 350, 0), 1e-9)
+    src = SpaceMouseSource(device=RecordedHidDevice(os.path.join(SESSIONS,
+                                                                 "spacemouse-compact.hidlog")))
+    src.set_view((2.0, 0.0, 0.0, 0.0))
+    assert src.integrator.view == (1.0, 0.0, 0.0, 0.0)
+    with pytest.raises(ValueError, match="view rotation"):
+        src.set_view((0, 0, 0, 0))

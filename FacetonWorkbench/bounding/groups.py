@@ -1014,17 +1014,10 @@ def _assemble(ctx: _Context, units: List[_Unit], lines) -> Mesh:
     verts = flat[uniq]
     inv = inverse.tolist()
     out_f, out_o, out_s = [], [], []
+    vt = [tuple(v) for v in verts.tolist()]
     for f, o, s in zip(faces, owners, srcs):
-        ids = [inv[i] for i in f]
-        m = len(ids)
-        n_ids, n_s = [], []
-        for k in range(m):
-            if ids[k] == ids[(k + 1) % m]:
-                continue
-            n_ids.append(ids[k]); n_s.append(s[k])
-        if len(set(n_ids)) < 3:
-            continue  # collapsed below the merge tolerance
-        out_f.append(n_ids); out_o.append(o); out_s.append(n_s)
+        for ids, ss in _clean([inv[i] for i in f], s, vt, ctx.N[o], merge):
+            out_f.append(ids); out_o.append(o); out_s.append(ss)
     _t_junctions(ctx, verts, out_f, out_s, lines)
     _merge_coplanar(ctx, verts, out_f, out_o, out_s)
     # canonical order: by owner rank, then by smallest vertex (lexicographic)
@@ -1044,6 +1037,50 @@ def _assemble(ctx: _Context, units: List[_Unit], lines) -> Mesh:
     empty = tuple(n for n in group_names if n not in present)
     return Mesh(verts, [tuple(f) for f in out_f], names, box_faces=box,
                 edge_sources=[tuple(s) for s in out_s], empty=empty)
+
+
+def _clean(ids, srcs, vt, normal, merge):
+    """A face after vertex fusion: collapsed edges dropped, a face pinched at a repeated
+    vertex split into its loops, loops thinner than ``merge`` dropped (as the plain
+    kernel's assembly does)."""
+    m = len(ids)
+    n_ids, n_s = [], []
+    for k in range(m):
+        if ids[k] != ids[(k + 1) % m]:
+            n_ids.append(ids[k]); n_s.append(srcs[k])
+    loops = []
+    stack = [(n_ids, n_s)]
+    while stack:
+        f, s = stack.pop()
+        seen = {}
+        split = None
+        for k, v in enumerate(f):
+            if v in seen:
+                split = (seen[v], k)
+                break
+            seen[v] = k
+        if split is None:
+            loops.append((f, s))
+            continue
+        i, j = split
+        stack.append((f[i:j], s[i:j]))
+        stack.append((f[:i] + f[j:], s[:i] + s[j:]))
+    out = []
+    n = tuple(float(c) for c in normal)
+    for f, s in loops:
+        if len(f) < 3:
+            continue
+        P = [vt[i] for i in f]
+        acc = (0.0, 0.0, 0.0)
+        per = 0.0
+        for k in range(len(P)):
+            c = _cross(P[k], P[(k + 1) % len(P)])
+            acc = (acc[0] + c[0], acc[1] + c[1], acc[2] + c[2])
+            per += _norm(_sub(P[(k + 1) % len(P)], P[k]))
+        if abs(0.5 * _dot(acc, n)) <= merge * per:
+            continue
+        out.append((f, s))
+    return out
 
 
 def _unit_facetons(U: _Unit):
@@ -1076,6 +1113,7 @@ def _t_junctions(ctx, verts, faces, srcs, lines):
         cand = sorted({fi for v in onset for fi in v2f[v]})
         for fi in cand:
             f = faces[fi]
+            fset = set(f)
             m = len(f)
             new_f, new_s = [], []
             changed = False
@@ -1086,7 +1124,7 @@ def _t_junctions(ctx, verts, faces, srcs, lines):
                     ta, tb = tv[a], tv[b]
                     lo, hi = min(ta, tb), max(ta, tb)
                     inner = [(tv[v], v) for v in onset
-                             if v != a and v != b and lo + tol < tv[v] < hi - tol]
+                             if v not in fset and lo + tol < tv[v] < hi - tol]
                     if inner:
                         inner.sort(reverse=ta > tb)
                         for _, v in inner:

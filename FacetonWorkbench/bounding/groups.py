@@ -560,16 +560,24 @@ class _Pieces:
                               else (f[(i + 1) % m], f[i])) for i in range(m)]
             by_face[fi] = [len(self.pieces)]
             self.pieces.append([list(f), labs, list(U.src[fi]), fi])
-        # cuts of one face by one partner plane (several faces of the partner faceton, e.g.
-        # pieces left by an earlier pair) share a line: ``line_group[k]`` lists them
+        # cuts of one face by one plane (several faces of the partner faceton, e.g. pieces
+        # left by an earlier pair, or coplanar facetons) share a line: ``line_group[k]``
         self.line_group: Dict[int, List[int]] = {}
+        # the cutting plane of each intersection, as a key: coplanar partner facetons (the
+        # ceilings of a row of rooms) cut along one line and make one vertex per edge
+        q = ctx.merge
+        self.pk = []
+        for o in other_owner:
+            n = ctx.N[o]
+            self.pk.append((int(round(n[0] * 1e9)), int(round(n[1] * 1e9)), int(round(n[2] * 1e9)),
+                            int(round(float(ctx.D[o]) / q))))
         for fi, ks in self.face_cuts.items():
             ks.sort(key=lambda k: cuts[k].key)
             for k in ks:
                 self._apply(fi, k, by_face)
             groups: Dict[int, List[int]] = defaultdict(list)
             for k in ks:
-                groups[other_owner[k]].append(k)
+                groups[self.pk[k]].append(k)
             for g in groups.values():
                 for k in g:
                     self.line_group[k] = g
@@ -608,8 +616,9 @@ class _Pieces:
 
     def _vertex(self, lab, k, a, b, sa, sb, n, d):
         # keyed by the cutting *plane*: pieces of neighbouring faces cut by the same plane
-        # (two intersections k with one partner faceton) share the vertex on their edge
-        key = (lab, self.other_owner[k])
+        # (intersections with several faces of one faceton, or with coplanar facetons)
+        # share the vertex on their edge
+        key = (lab, self.pk[k])
         vid = self.cache.get(key)
         if vid is not None:
             return vid

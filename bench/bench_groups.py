@@ -60,8 +60,11 @@ def scene():
                 px = x0 + 1200 + 1500 * extra
                 pillar = quad_pillar(f"g{k}.pillar", Pose.at((px, y0 + 1500, 0)),
                                      scale=(300, 300, SZ))
-                beam = dual(f"g{k}.beam", Pose.at((x0 + SX / 2, y0 + SY - 250 - 100 * extra,
-                                                   SZ - 250)), scale=250)
+                if extra:  # along the south wall: turned half round
+                    pose = Pose.at((x0 + SX / 2, y0 + 250, SZ - 250), (0, 0, 1), 180)
+                else:      # along the north wall
+                    pose = Pose.at((x0 + SX / 2, y0 + SY - 250, SZ - 250))
+                beam = dual(f"g{k}.beam", pose, scale=250)
                 groups.append(Group(f"g{k}", (pillar, beam), pillar.kernel))
                 k += 1
     return plain, groups

@@ -795,8 +795,9 @@ def _bound_pair(ctx: _Context, A: _Unit, B: _Unit, lines: list) -> bool:
 class _Graph:
     """Adjacency of a unit's pieces, with barriers and intersection contacts (G5, G6, G8).
 
-    ``adj[p]`` lists ``(q, barrier, midpoint)``: ``barrier`` is the intersection index when
-    the shared edge is a cut edge within S, else None. ``touch[p]``: the intersections
+    ``adj[p]`` lists ``(q, barrier, midpoint)``: ``barrier`` is the tuple of intersections
+    whose S holds the shared edge (a cut edge, or a seam between two faces of one faceton),
+    else None. ``touch[p]``: the intersections
     piece p touches (for arriving). ``comp[p]``: connected component over all edges."""
 
     def __init__(self, ctx: _Context, pc: _Pieces):
@@ -825,6 +826,8 @@ class _Graph:
             return ov, (lo >= c.t0 - merge and hi <= c.t1 + merge)
 
         # contacts of original edges with the intersections of their face (G8)
+        seam: Dict[tuple, set] = {}
+        owner = pc.U.owner
         for fi, ks in pc.face_cuts.items():
             for k in ks:
                 o = pc.other_owner[k]
@@ -838,10 +841,15 @@ class _Graph:
                             continue  # cut edges are handled below
                         a, b = ids[i], ids[(i + 1) % m]
                         if abs(_dot(V[a], n) - d) <= merge and abs(_dot(V[b], n) - d) <= merge:
-                            if on_cut(k, a, b)[0] > merge:
+                            ov, within = on_cut(k, a, b)
+                            if ov > merge:
                                 self.touch[pi].add(k)
+                                if within:
+                                    seam.setdefault((a, b) if a < b else (b, a), set()).add(k)
         for (a, b), users in edge_users.items():
-            barrier = None
+            # an existing edge between two faces of one faceton (a seam left by an earlier
+            # cut) lying within S is a cut through that faceton's surface: a barrier
+            barrier = set(seam.get((a, b), ()))
             for pi, i in users:
                 lab = pc.pieces[pi][1][i]
                 if lab[0] == "k":
@@ -850,7 +858,10 @@ class _Graph:
                         if ov > merge:
                             self.touch[pi].add(k)
                             if within:
-                                barrier = k
+                                barrier.add(k)
+            # an edge within several intersections on one line (one plane, several faces)
+            # is one barrier: closed when the other unit arrived at any of them
+            barrier = tuple(sorted(barrier)) or None
             if len(users) < 2:
                 continue
             va, vb = V[a], V[b]
@@ -860,7 +871,8 @@ class _Graph:
                     p, q = users[x][0], users[y][0]
                     if p == q:
                         continue
-                    bar = barrier if pc.pieces[p][3] == pc.pieces[q][3] else None
+                    fp, fq = pc.pieces[p][3], pc.pieces[q][3]
+                    bar = barrier if fp == fq or owner[fp] == owner[fq] else None
                     self.adj[p].append((q, bar, mid))
                     self.adj[q].append((p, bar, mid))
         self.reached = [False] * npieces
@@ -975,7 +987,7 @@ def _flood(ctx: _Context, units, sides, graphs, cuts):
         gr = graphs[u]
         if gr.reached[qj]:
             continue
-        if bar in arrived[1 - u]:
+        if any(k in arrived[1 - u] for k in bar):
             ctx.stats["closed_fronts"] += 1
             continue  # closed intersection
         ctx.stats["open_fronts"] += 1

@@ -367,6 +367,33 @@ class _Unit:
         self.flo, self.fhi = lo, hi
         self.lo = lo.min(axis=0) if len(lo) else np.full(3, np.inf)
         self.hi = hi.max(axis=0) if len(hi) else np.full(3, -np.inf)
+        self._comp = None
+
+    @property
+    def comp(self) -> List[int]:
+        """Connected component (through shared edges) of each face, computed once per mesh."""
+        if self._comp is None:
+            parent = list(range(len(self.faces)))
+
+            def find(i):
+                while parent[i] != i:
+                    parent[i] = parent[parent[i]]
+                    i = parent[i]
+                return i
+
+            first: Dict[tuple, int] = {}
+            for fi, f in enumerate(self.faces):
+                m = len(f)
+                for i in range(m):
+                    a, b = f[i], f[(i + 1) % m]
+                    key = (a, b) if a < b else (b, a)
+                    g = first.setdefault(key, fi)
+                    if g != fi:
+                        ra, rb = find(g), find(fi)
+                        if ra != rb:
+                            parent[rb] = ra
+            self._comp = [find(i) for i in range(len(self.faces))]
+        return self._comp
 
 
 def _unit_distance(a: _Unit, b: _Unit) -> float:
@@ -540,8 +567,10 @@ def _find_cuts(ctx: _Context, A: _Unit, B: _Unit) -> List[_Cut]:
 class _Pieces:
     """The pieces of one unit's faces after splitting along the cuts (G5)."""
 
-    def __init__(self, ctx: _Context, U: _Unit, cuts: List[_Cut], side: int, other_owner, cut_src):
+    def __init__(self, ctx: _Context, U: _Unit, cuts: List[_Cut], side: int, other_owner, cut_src,
+                 subset: List[int]):
         self.ctx, self.U = ctx, U
+        self.subset = subset
         self.other_owner, self.cut_src = other_owner, cut_src
         self.V = list(U.V)
         self.cache: Dict[tuple, int] = {}
@@ -554,7 +583,8 @@ class _Pieces:
         self.cuts = cuts
         self.side = side
         by_face: Dict[int, List[int]] = {}
-        for fi, f in enumerate(U.faces):
+        for fi in subset:
+            f = U.faces[fi]
             m = len(f)
             labs = [("e",) + ((f[i], f[(i + 1) % m]) if f[i] < f[(i + 1) % m]
                               else (f[(i + 1) % m], f[i])) for i in range(m)]
@@ -777,13 +807,18 @@ def _bound_pair(ctx: _Context, A: _Unit, B: _Unit, lines: list) -> bool:
     sides = []
     for side, U in ((0, A), (1, B)):
         other = [(B.owner[c.fb] if side == 0 else A.owner[c.fa]) for c in cuts]
-        sides.append(_Pieces(ctx, U, cuts, side, other, [ctx.names[o] for o in other]))
+        # only the connected components that an intersection touches can change: the others
+        # keep every face (they are seeded, G6), so they are left out of the work
+        comp = U.comp
+        hit = {comp[c.fa if side == 0 else c.fb] for c in cuts}
+        subset = [fi for fi in range(len(U.faces)) if comp[fi] in hit]
+        sides.append(_Pieces(ctx, U, cuts, side, other, [ctx.names[o] for o in other], subset))
     graphs = [_Graph(ctx, pc) for pc in sides]
     _flood(ctx, [A, B], sides, graphs, cuts)
     changed = False
     for U, pc, gr in zip((A, B), sides, graphs):
         keep = gr.reached
-        if all(keep) and len(pc.pieces) == len(U.faces):
+        if all(keep) and len(pc.pieces) == len(pc.subset):
             continue
         changed = True
         _rebuild(U, pc, keep)
@@ -995,10 +1030,14 @@ def _flood(ctx: _Context, units, sides, graphs, cuts):
 
 
 def _rebuild(U: _Unit, pc: _Pieces, keep):
+    """The unit's new mesh: the faces left out of the pair (untouched components) and the
+    pieces reached by the propagation, with vertices renumbered."""
     remap: Dict[int, int] = {}
     V, faces, owner, src = [], [], [], []
-    for pi, (ids, labs, srcs, fi) in enumerate(pc.pieces):
-        if not keep[pi]:
+    inside = set(pc.subset)
+    untouched = [[U.faces[fi], None, U.src[fi], fi] for fi in range(len(U.faces)) if fi not in inside]
+    for pi, (ids, labs, srcs, fi) in enumerate(untouched + pc.pieces):
+        if pi >= len(untouched) and not keep[pi - len(untouched)]:
             continue
         f = []
         for i in ids:

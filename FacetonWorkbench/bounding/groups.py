@@ -117,6 +117,11 @@ def _norm(a):
     return math.sqrt(a[0] * a[0] + a[1] * a[1] + a[2] * a[2])
 
 
+def _bbox(pts):
+    return (tuple(min(p[i] for p in pts) for i in range(3)),
+            tuple(max(p[i] for p in pts) for i in range(3)))
+
+
 def _centroid(pts):
     m = len(pts)
     return (sum(p[0] for p in pts) / m, sum(p[1] for p in pts) / m, sum(p[2] for p in pts) / m)
@@ -368,6 +373,7 @@ class _Unit:
         self.lo = lo.min(axis=0) if len(lo) else np.full(3, np.inf)
         self.hi = hi.max(axis=0) if len(hi) else np.full(3, -np.inf)
         self._comp = None
+        self._padded = None
 
     @property
     def comp(self) -> List[int]:
@@ -499,24 +505,35 @@ class _Cut:
         self.ut = tuple(u.tolist())
 
 
-def _chord(pts: np.ndarray, s: np.ndarray, u: np.ndarray, eps: float):
-    """Interval along ``u`` of a convex polygon's intersection with the plane whose signed
-    vertex distances are ``s`` (closed: vertices within eps count); None if they miss."""
-    t = pts @ u
+def _padded(U: _Unit) -> np.ndarray:
+    """The unit's faces as an (F, cap, 3) array, each padded with its last vertex (the
+    padding adds zero-length edges, which change no chord)."""
+    if U._padded is None:
+        cap = max(len(f) for f in U.faces)
+        idx = np.array([f + [f[-1]] * (cap - len(f)) for f in U.faces], dtype=np.int64)
+        U._padded = U.Va[idx]
+    return U._padded
+
+
+def _chords(P: np.ndarray, n: np.ndarray, d: np.ndarray, u: np.ndarray, eps: float):
+    """Vectorised chords: interval along ``u`` of each padded polygon ``P[k]`` on the plane
+    ``n[k] . x = d[k]`` (closed: vertices within eps count); lo > hi where they miss."""
+    s = np.einsum("kvc,kc->kv", P, n) - d[:, None]
+    t = np.einsum("kvc,kc->kv", P, u)
+    sb = np.roll(s, -1, axis=1)
+    tb = np.roll(t, -1, axis=1)
     on = np.abs(s) <= eps
-    vals = list(t[on])
-    sb = np.roll(s, -1)
-    tb = np.roll(t, -1)
     cross = ((s > eps) & (sb < -eps)) | ((s < -eps) & (sb > eps))
-    if cross.any():
-        w = s[cross] / (s[cross] - sb[cross])
-        vals.extend((t[cross] + (tb[cross] - t[cross]) * w).tolist())
-    if not vals:
-        return None
-    return min(vals), max(vals)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        tx = t + (tb - t) * np.where(cross, s / (s - sb), 0.0)
+    lo = np.minimum(np.where(on, t, np.inf).min(axis=1), np.where(cross, tx, np.inf).min(axis=1))
+    hi = np.maximum(np.where(on, t, -np.inf).max(axis=1), np.where(cross, tx, -np.inf).max(axis=1))
+    return lo, hi
 
 
 def _find_cuts(ctx: _Context, A: _Unit, B: _Unit) -> List[_Cut]:
+    """Every intersection S between a face of A and a face of B (G5), vectorised over the
+    face pairs whose bounding boxes meet."""
     if not len(A.faces) or not len(B.faces):
         return []
     m = ctx.merge
@@ -527,41 +544,29 @@ def _find_cuts(ctx: _Context, A: _Unit, B: _Unit) -> List[_Cut]:
     ia, ib = np.nonzero(ov)
     if not len(ia):
         return []
-    na = ctx.N[np.asarray(A.owner)[ia]]
-    nb = ctx.N[np.asarray(B.owner)[ib]]
+    oa = np.asarray(A.owner)[ia]
+    ob = np.asarray(B.owner)[ib]
+    na, nb = ctx.N[oa], ctx.N[ob]
+    da, db = ctx.D[oa], ctx.D[ob]
     u = np.cross(na, nb)
     ln = np.linalg.norm(u, axis=1)
     keep = ln >= 1e-12
-    cuts = []
-    eps = ctx.eps
-    for k in np.nonzero(keep)[0].tolist():
-        fa, fb = int(ia[k]), int(ib[k])
-        oa, ob = A.owner[fa], B.owner[fb]
-        n1, n2 = ctx.N[oa], ctx.N[ob]
-        d1, d2 = ctx.D[oa], ctx.D[ob]
-        uu = u[k] / ln[k]
-        pa = A.Va[A.faces[fa]]
-        sa = pa @ n2 - d2
-        if sa.max() < -eps or sa.min() > eps:
-            continue
-        pb = B.Va[B.faces[fb]]
-        sb = pb @ n1 - d1
-        if sb.max() < -eps or sb.min() > eps:
-            continue
-        ca = _chord(pa, sa, uu, eps)
-        if ca is None:
-            continue
-        cb = _chord(pb, sb, uu, eps)
-        if cb is None:
-            continue
-        t0, t1 = max(ca[0], cb[0]), min(ca[1], cb[1])
-        if t1 - t0 <= m:
-            continue
-        c = float(n1 @ n2)
-        det = 1.0 - c * c
-        x0 = ((d1 - d2 * c) * n1 + (d2 - d1 * c) * n2) / det
-        cuts.append(_Cut(fa, fb, x0, uu, t0, t1))
-    return cuts
+    if not keep.any():
+        return []
+    ia, ib, na, nb, da, db, u, ln = (x[keep] for x in (ia, ib, na, nb, da, db, u, ln))
+    u = u / ln[:, None]
+    lo_a, hi_a = _chords(_padded(A)[ia], nb, db, u, ctx.eps)
+    lo_b, hi_b = _chords(_padded(B)[ib], na, da, u, ctx.eps)
+    t0 = np.maximum(lo_a, lo_b)
+    t1 = np.minimum(hi_a, hi_b)
+    hit = np.nonzero((t1 - t0 > m) & (lo_a <= hi_a) & (lo_b <= hi_b))[0]
+    if not len(hit):
+        return []
+    c = np.einsum("ij,ij->i", na[hit], nb[hit])
+    det = 1.0 - c * c
+    x0 = (((da[hit] - db[hit] * c) / det)[:, None] * na[hit]
+          + ((db[hit] - da[hit] * c) / det)[:, None] * nb[hit])
+    return [_Cut(int(ia[k]), int(ib[k]), x0[j], u[k], t0[k], t1[k]) for j, k in enumerate(hit.tolist())]
 
 
 class _Pieces:
@@ -577,6 +582,7 @@ class _Pieces:
         self.breaks: Dict[tuple, List[int]] = defaultdict(list)
         # every face starts as one piece: (ids, labels, sources, face index)
         self.pieces: List[list] = []
+        self.box: List[tuple] = []  # per piece: (lo, hi) corners of its bounding box
         self.face_cuts: Dict[int, List[int]] = defaultdict(list)
         for k, c in enumerate(cuts):
             self.face_cuts[c.fa if side == 0 else c.fb].append(k)
@@ -590,6 +596,7 @@ class _Pieces:
                               else (f[(i + 1) % m], f[i])) for i in range(m)]
             by_face[fi] = [len(self.pieces)]
             self.pieces.append([list(f), labs, list(U.src[fi]), fi])
+            self.box.append((tuple(U.flo[fi].tolist()), tuple(U.fhi[fi].tolist())))
         # cuts of one face by one plane (several faces of the partner faceton, e.g. pieces
         # left by an earlier pair, or coplanar facetons) share a line: ``line_group[k]``
         self.line_group: Dict[int, List[int]] = {}
@@ -630,17 +637,29 @@ class _Pieces:
         n = tuple(n.tolist())
         d = float(d)
         out = []
+        m = ctx.merge
+        slo = [min(A[i], B[i]) - m for i in range(3)]
+        shi = [max(A[i], B[i]) + m for i in range(3)]
+        box = self.box
         for pi in by_face[fi]:
+            lo, hi = box[pi]
+            # S can only enter a piece whose bounding box it meets
+            if (lo[0] > shi[0] or lo[1] > shi[1] or lo[2] > shi[2] or
+                    hi[0] < slo[0] or hi[1] < slo[1] or hi[2] < slo[2]):
+                out.append(pi)
+                continue
             ids, labs, srcs, _ = self.pieces[pi]
             pts = [self.V[i] for i in ids]
             s = [_dot(v, n) - d for v in pts]
-            if max(s) <= eps or min(s) >= -eps or not _enters(pts, fn, A, B, ctx.merge):
+            if max(s) <= eps or min(s) >= -eps or not _enters(pts, fn, A, B, m):
                 out.append(pi)
                 continue
             pos, neg = self._split(ids, labs, srcs, s, n, d, k, self.cut_src[k])
             self.pieces[pi] = [pos[0], pos[1], pos[2], fi]
+            box[pi] = _bbox([self.V[i] for i in pos[0]])
             out.append(pi)
             self.pieces.append([neg[0], neg[1], neg[2], fi])
+            box.append(_bbox([self.V[i] for i in neg[0]]))
             out.append(len(self.pieces) - 1)
         by_face[fi] = out
 
@@ -864,23 +883,28 @@ class _Graph:
         seam: Dict[tuple, set] = {}
         owner = pc.U.owner
         for fi, ks in pc.face_cuts.items():
-            for k in ks:
-                o = pc.other_owner[k]
-                n = tuple(ctx.N[o].tolist())
-                d = float(ctx.D[o])
-                for pi in pc.face_pieces(fi):
-                    ids, labs = pc.pieces[pi][0], pc.pieces[pi][1]
-                    m = len(ids)
-                    for i in range(m):
-                        if labs[i][0] == "k":
-                            continue  # cut edges are handled below
-                        a, b = ids[i], ids[(i + 1) % m]
-                        if abs(_dot(V[a], n) - d) <= merge and abs(_dot(V[b], n) - d) <= merge:
-                            ov, within = on_cut(k, a, b)
-                            if ov > merge:
-                                self.touch[pi].add(k)
-                                if within:
-                                    seam.setdefault((a, b) if a < b else (b, a), set()).add(k)
+            rows = []  # (piece, a, b) for the original edges of the face's pieces
+            for pi in pc.face_pieces(fi):
+                ids, labs = pc.pieces[pi][0], pc.pieces[pi][1]
+                m = len(ids)
+                for i in range(m):
+                    if labs[i][0] != "k":  # cut edges are handled below
+                        rows.append((pi, ids[i], ids[(i + 1) % m]))
+            if not rows:
+                continue
+            o = [pc.other_owner[k] for k in ks]
+            n, d = ctx.N[o], ctx.D[o]
+            Pa = np.array([V[a] for _, a, _ in rows])
+            Pb = np.array([V[b] for _, _, b in rows])
+            on = (np.abs(Pa @ n.T - d) <= merge) & (np.abs(Pb @ n.T - d) <= merge)
+            for r, j in zip(*np.nonzero(on)):
+                pi, a, b = rows[r]
+                k = ks[j]
+                ov, within = on_cut(k, a, b)
+                if ov > merge:
+                    self.touch[pi].add(k)
+                    if within:
+                        seam.setdefault((a, b) if a < b else (b, a), set()).add(k)
         for (a, b), users in edge_users.items():
             # an existing edge between two faces of one faceton (a seam left by an earlier
             # cut) lying within S is a cut through that faceton's surface: a barrier
@@ -953,11 +977,19 @@ def _seeds(ctx: _Context, U: _Unit, pc: _Pieces, gr: _Graph):
         by_owner[U.owner[p[3]]].append(pi)
     V = gr.V
 
+    tol = ctx.merge
+
     def piece_of(f, cand):
+        """The piece holding the faceton's point, else the nearest one (ties: lowest index)."""
         p = tuple(ctx.P[f].tolist())
         n = tuple(ctx.N[f].tolist())
         if len(cand) == 1:
             return cand[0]
+        for pi in cand:  # pieces whose box holds the point are tried first
+            lo, hi = pc.box[pi]
+            if all(lo[i] - tol <= p[i] <= hi[i] + tol for i in range(3)) and \
+                    _point_poly_dist(p, [V[i] for i in pc.pieces[pi][0]], n) <= tol:
+                return pi
         return min(cand, key=lambda pi: (_point_poly_dist(p, [V[i] for i in pc.pieces[pi][0]], n), pi))
 
     seeds = []

@@ -310,8 +310,7 @@ class _Context:
         self.stats = defaultdict(float)
 
     def leaf_setup(self, facetons):
-        """A kernel Setup for a subset, with the tree's region and tolerances (hook, see
-        docs/groups.md: ``bound_plain(..., region=...)`` would replace this)."""
+        """A kernel Setup for a subset, with the tree's region and tolerances."""
         sub = K.Setup(facetons, self.ground, 1.0)
         s = self.setup
         sub.box_lo, sub.box_hi = s.box_lo.copy(), s.box_hi.copy()
@@ -320,8 +319,14 @@ class _Context:
 
 
 def _plain_in_region(ctx: _Context, facetons: List[Faceton]) -> Mesh:
-    """The plain kernel (5.1) on ``facetons`` inside the tree's region (G1, G2)."""
+    """The plain kernel (5.1) on ``facetons`` inside the tree's region (G1, G2), through
+    the kernel's ``bound_setup`` hook (a prepared Setup: region and tolerances chosen by
+    the caller)."""
     setup = ctx.leaf_setup(facetons)
+    hook = getattr(K, "bound_setup", None)
+    if hook is not None:
+        return hook(setup)
+    # older kernels: the same steps by hand
     polys, labels = K.initial_polygons(setup)
     state = K.State(setup, polys, labels)
     st = defaultdict(int)

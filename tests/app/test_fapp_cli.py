@@ -182,6 +182,12 @@ class TestOtherCommands(CliTestCase):
         s = json.loads(proc.stdout)
         self.assertEqual((s["faces"], s["open_edges"], s["shells"][0]["closed"]), (10, 0, True))
 
+    def test_bound_a_scene_with_presets_and_groups(self):
+        proc = run([FACETON_BIN, "bound", os.path.join(EXAMPLES, "figure2_house.json")])
+        self.assertEqual(proc.returncode, 0, proc.stderr)
+        self.assertIn("17 facetons -> 17 faces", proc.stdout)
+        self.assertIn("shell 2: 6 faces, closed, 0.700 m^3", proc.stdout)
+
     def test_document_back_to_scene(self):
         out = os.path.join(self.tmp, "o")
         src = os.path.join(EXAMPLES, "box_house.json")

@@ -39,8 +39,12 @@ G5. **Pair of meshes: segmentation.** Every face of one unit is intersected with
     ``S``), but only the pieces that ``S`` enters are split, so every piece stays convex and
     a face is not chopped by lines that never touch it. A piece edge lying on the line is a
     *barrier* when it lies within ``S``; the part of a cut beyond the end of ``S`` is an
-    ordinary edge. Parallel (and coplanar) faces of two units do not intersect: coplanar
-    overlapping faces of two groups are both kept (a documented limitation).
+    ordinary edge (a vertex is put at every end of ``S`` on the cut edges, so an edge lies
+    within one ``S`` or outside all). Cuts of one face by one plane (several faces of the
+    partner faceton, or coplanar facetons such as the ceilings of a row of rooms) make one
+    line, and a barrier on it belongs to all of its intersections. Parallel (and coplanar)
+    faces of two units do not intersect: coplanar overlapping faces of two groups are both
+    kept (a documented limitation).
 G6. **Propagation.** Each unit floods its pieces from its *seeds*: the piece of each kernel
     faceton that holds the kernel's point (or is nearest to it). A unit whose mesh has
     connected components without a kernel seeds each of them with the faceton of that
@@ -55,17 +59,20 @@ G6. **Propagation.** Each unit floods its pieces from its *seeds*: the piece of 
     fronts). When the queue is empty, the pieces not reached are dropped.
     Consequence: two meshes crossing once (an X) where both kernels' regions reach the
     crossing give an L (both trimmed), as two plain facetons would; a crossing only one
-    side reaches is passed through.
+    side reaches is passed through. Only the connected components of a unit that some
+    intersection touches take part; the others are seeded and would be kept whole anyway.
 G7. **Geodesic distance** is approximated on the dual graph: from the seed point to the
     seed piece's centroid, then centroid -> shared-edge midpoint -> centroid; a front's
     distance is its piece's distance plus the way from the centroid to the barrier edge's
     midpoint; a component seeded as in G6 starts at the straight distance from the kernel
     point. Fronts are compared in quanta, ties broken by the barrier midpoint (lexicographic)
     and then the unit's rank.
-G8. **Contacts along existing edges.** Only cuts through a face make barriers. A mesh whose
-    existing edge lies on the other's face (a fold exactly on a wall, a pillar's bottom on
-    the floor) is not stopped there; the edge still counts for arriving (G6), so a floor
-    under a pillar that stands on the ground closes around it.
+G8. **Contacts along existing edges.** Cuts through a face make barriers, and so do
+    *seams*: existing edges between two faces of one faceton (left by an earlier pair's cut)
+    lying within ``S``, since they are a cut through that faceton's surface. A fold between
+    two different facetons lying on the other's face (a pillar's bottom on the floor) does
+    not stop the flood; the edge still counts for arriving (G6), so a floor under a pillar
+    that stands on the ground closes around it.
 G9. **Assembly of a group's mesh.** The trimmed units are put together: vertices closer
     than ``merge`` fused, vertices lying on another face's edge along an intersection line
     inserted (T-junctions), coplanar pieces of one faceton that share an edge used by no

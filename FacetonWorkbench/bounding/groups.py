@@ -370,14 +370,18 @@ class _Unit:
                       [list(s) if s else [BOX_SOURCE] * len(f)
                        for f, s in zip(mesh.faces, mesh.edge_sources or [()] * len(mesh.faces))])
 
-    def set_mesh(self, V, faces, owner, src):
-        self.V = [tuple(v) for v in V]
+    def set_mesh(self, V, faces, owner, src, boxes=None):
+        """Install a mesh; ``boxes`` (per-face lo, hi arrays) when the caller has them."""
+        self.V = V if (V and isinstance(V[0], tuple)) else [tuple(v) for v in V]
         self.faces, self.owner, self.src = faces, owner, src
         if faces:
             Va = np.asarray(self.V, dtype=float)
             self.Va = Va
-            lo = np.array([Va[f].min(axis=0) for f in faces])
-            hi = np.array([Va[f].max(axis=0) for f in faces])
+            if boxes is not None:
+                lo, hi = boxes
+            else:
+                lo = np.array([Va[f].min(axis=0) for f in faces])
+                hi = np.array([Va[f].max(axis=0) for f in faces])
         else:
             self.Va = np.zeros((0, 3))
             lo = hi = np.zeros((0, 3))
@@ -1075,25 +1079,28 @@ def _flood(ctx: _Context, units, sides, graphs, cuts):
 
 def _rebuild(U: _Unit, pc: _Pieces, keep):
     """The unit's new mesh: the faces left out of the pair (untouched components) and the
-    pieces reached by the propagation, with vertices renumbered."""
-    remap: Dict[int, int] = {}
-    V, faces, owner, src = [], [], [], []
+    pieces reached by the propagation. Vertex ids stay (new vertices were appended), so the
+    untouched faces are reused as they are; unused vertices are left to the assembly."""
     inside = set(pc.subset)
-    untouched = [[U.faces[fi], None, U.src[fi], fi] for fi in range(len(U.faces)) if fi not in inside]
-    for pi, (ids, labs, srcs, fi) in enumerate(untouched + pc.pieces):
-        if pi >= len(untouched) and not keep[pi - len(untouched)]:
-            continue
-        f = []
-        for i in ids:
-            j = remap.get(i)
-            if j is None:
-                j = remap[i] = len(V)
-                V.append(pc.V[i])
-            f.append(j)
-        faces.append(f)
-        owner.append(U.owner[fi])
-        src.append(list(srcs))
-    U.set_mesh(V, faces, owner, src)
+    rest = [fi for fi in range(len(U.faces)) if fi not in inside]
+    faces = [U.faces[fi] for fi in rest]
+    owner = [U.owner[fi] for fi in rest]
+    src = [U.src[fi] for fi in rest]
+    lo = [U.flo[rest]] if rest else []
+    hi = [U.fhi[rest]] if rest else []
+    plo, phi = [], []
+    for pi, (ids, labs, srcs, fi) in enumerate(pc.pieces):
+        if keep[pi]:
+            faces.append(ids)
+            owner.append(U.owner[fi])
+            src.append(list(srcs))
+            plo.append(pc.box[pi][0])
+            phi.append(pc.box[pi][1])
+    if plo:
+        lo.append(np.array(plo))
+        hi.append(np.array(phi))
+    U.set_mesh(pc.V, faces, owner, src,
+               (np.concatenate(lo), np.concatenate(hi)) if lo else None)
 
 
 # ------------------------------------------------------------------------------------------
@@ -1103,10 +1110,16 @@ def _assemble(ctx: _Context, units: List[_Unit], lines) -> Mesh:
     merge = ctx.merge
     V_all, faces, owners, srcs = [], [], [], []
     for U in units:
-        base = len(V_all)
-        V_all.extend(U.V)
+        remap: Dict[int, int] = {}
         for f, o, s in zip(U.faces, U.owner, U.src):
-            faces.append([base + i for i in f])
+            g = []
+            for i in f:
+                j = remap.get(i)
+                if j is None:
+                    j = remap[i] = len(V_all)
+                    V_all.append(U.V[i])
+                g.append(j)
+            faces.append(g)
             owners.append(o)
             srcs.append(list(s))
     group_names = sorted({ctx.names[k] for U in units for k in _unit_facetons(U)})
@@ -1202,6 +1215,9 @@ def _t_junctions(ctx, verts, faces, srcs, lines):
             v2f[v].append(fi)
     seen = set()
     for x0, u in lines:
+        k = int(np.argmax(np.abs(u)))
+        if u[k] < 0:
+            u = -u  # one key per line, whichever way its direction points
         key = (tuple(np.round(u / 1e-9).tolist()), tuple(np.round((x0 - u * (u @ x0)) / tol).tolist()))
         if key in seen:
             continue

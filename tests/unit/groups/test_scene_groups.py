@@ -141,9 +141,15 @@ def test_example_scenes_bound_closed(name):
         assert VOLUME < m.shells[0].volume < VOLUME + half_prism
 
 
-def test_every_figure_example_is_listed():
+def test_every_figure_example_bounds_closed():
+    """Every figure scene in examples/ (these and the FreeCAD layer's) loads and closes."""
     found = {os.path.basename(p) for p in glob.glob(os.path.join(EXAMPLES, "figure*.json"))}
-    assert found == set(EXPECTED)
+    assert found >= set(EXPECTED)
+    for name in sorted(found):
+        sc = load_scene(os.path.join(EXAMPLES, name))
+        tree = sc.tree()
+        m = bound(tree, ground=sc.ground)
+        check_group_mesh(m, tree.facetons(), closed=True)
 
 
 def test_moving_and_turning_the_custom_group_keeps_it_closed():

@@ -88,6 +88,7 @@ from __future__ import annotations
 
 import heapq
 import math
+import time
 from collections import defaultdict
 from dataclasses import dataclass, field
 from typing import Dict, List, Optional, Sequence, Tuple
@@ -102,7 +103,6 @@ from .spatial import clusters
 from .transform import Pose, check_rotation
 
 BOX_SOURCE = ""
-GROUND_SOURCE = "ground"
 
 
 
@@ -445,7 +445,6 @@ def bound_group(root: Group, ground: float = 0.0, margin: float | None = None,
             raise ValueError(f"group {g.name!r}: has no kernel (only the root may omit it)")
     if not root.facetons():
         return Mesh(np.zeros((0, 3)), [], [])
-    import time
     t0 = time.perf_counter()
     if root.is_leaf:
         mesh = K.bound_plain(list(root.children), ground=ground, margin=margin)
@@ -461,7 +460,7 @@ def bound_group(root: Group, ground: float = 0.0, margin: float | None = None,
 
 
 def _bound_node(ctx: _Context, g: Group) -> Mesh:
-    import time
+    """The mesh of group ``g``: leaves by the plain kernel (G2), others by pairs of units."""
     ctx.stats["groups"] += 1
     if g.is_leaf:
         t = time.perf_counter()

@@ -129,8 +129,16 @@ def render(mesh, path: Optional[str] = None, size: Tuple[int, int] = (1200, 800)
     geom = np.vstack([verts, pts]) if len(pts) else verts
     if not len(geom):
         geom = np.zeros((1, 3))
+    light = np.array([-0.35, -0.55, 0.76])
+    light /= np.linalg.norm(light)
+    # the shadow: vertices projected onto the ground along the light (the ground covers it)
+    t = (verts[:, 2] - ground) / light[2]
+    shadow = verts - t[:, None] * light
     lo, hi = geom.min(axis=0), geom.max(axis=0)
-    pad = max(float((hi - lo)[:2].max()) * 0.22, 1000.0)
+    pad = max(float((hi - lo)[:2].max()) * 0.15, 1000.0)
+    if len(shadow):
+        lo = np.minimum(lo, shadow.min(axis=0))
+        hi = np.maximum(hi, shadow.max(axis=0))
     g0 = np.array([lo[0] - pad, lo[1] - pad])
     g1 = np.array([hi[0] + pad, hi[1] + pad])
     ground_quad = np.array([[g0[0], g0[1], ground], [g1[0], g0[1], ground],
@@ -154,15 +162,11 @@ def render(mesh, path: Optional[str] = None, size: Tuple[int, int] = (1200, 800)
         s = cam.project(np.array([[g0[0], y, ground], [g1[0], y, ground]]))
         _stroke(img, None, s[0], s[1], GRID, 0.6 * ss, 0.0)
 
-    light = np.array([-0.35, -0.55, 0.76])
-    light /= np.linalg.norm(light)
     tris = mesh.triangles()
     face_of_tri = np.repeat(np.arange(len(mesh.faces)), [max(len(f) - 2, 0) for f in mesh.faces])
 
     # shadow: triangles projected onto the ground along the light
     if len(tris):
-        t = (verts[:, 2] - ground) / light[2]
-        shadow = verts - t[:, None] * light
         sv = cam.project(shadow)
         for tri in tris:
             _raster(img, zbuf, sv[tri], SHADOW, depth_test=False)

@@ -34,14 +34,14 @@ class CliTestCase(unittest.TestCase):
 class TestBuild(CliTestCase):
     def test_example_house_builds_every_output(self):
         out = os.path.join(self.tmp, "out")
-        src = os.path.join(EXAMPLES, "figure2_house.json")
+        src = os.path.join(EXAMPLES, "figure2_house_pillar.json")
         proc = self.build(src, "--out", out)
         self.assertEqual(proc.returncode, 0, proc.stderr)
-        self.assertIn("figure2_house.json", proc.stdout)
+        self.assertIn("figure2_house_pillar.json", proc.stdout)
         self.assertIn("ms", proc.stdout)
         self.assertEqual(sorted(os.listdir(out)),
-                         ["figure2_house.FCStd", "figure2_house.ifc", "figure2_house.png",
-                          "figure2_house.step", "report.json"])
+                         ["figure2_house_pillar.FCStd", "figure2_house_pillar.ifc", "figure2_house_pillar.png",
+                          "figure2_house_pillar.step", "report.json"])
         with open(os.path.join(out, "report.json")) as fh:
             report = json.load(fh)
         from FacetonWorkbench.bounding.scene import load_scene
@@ -62,13 +62,13 @@ class TestBuild(CliTestCase):
                       "png"):
             self.assertIn(stage, report["timings_ms"])
         # the files hold what the report says
-        elements = bim.read_ifc(os.path.join(out, "figure2_house.ifc"))
+        elements = bim.read_ifc(os.path.join(out, "figure2_house_pillar.ifc"))
         self.assertEqual(len(elements), 2)
         for e, v in zip(sorted(x["volume"] for x in elements), volumes):
             self.assertAlmostEqual(e / v, 1.0, delta=1e-3)
-        for s, v in zip(sorted(bim.read_step(os.path.join(out, "figure2_house.step"))), volumes):
+        for s, v in zip(sorted(bim.read_step(os.path.join(out, "figure2_house_pillar.step"))), volumes):
             self.assertAlmostEqual(s / v, 1.0, delta=1e-9)
-        with open(os.path.join(out, "figure2_house.png"), "rb") as fh:
+        with open(os.path.join(out, "figure2_house_pillar.png"), "rb") as fh:
             png = fh.read()
         self.assertTrue(png.startswith(PNG_MAGIC))
         self.assertEqual(png[16:24], (1200).to_bytes(4, "big") + (800).to_bytes(4, "big"))
@@ -80,7 +80,7 @@ class TestBuild(CliTestCase):
             "m = [o for o in d.Objects if is_model(o)][0]\n"
             "print('RESULT ' + json.dumps([m.Volume, len(m.Group), m.Shape.ShapeType == 'Shell',\n"
             "      [s.isClosed() for s in m.Shape.Shells]]))\n",
-            F=os.path.join(out, "figure2_house.FCStd"))
+            F=os.path.join(out, "figure2_house_pillar.FCStd"))
         self.assertAlmostEqual(res[0], sum(volumes), delta=1.0)
         self.assertEqual(res[1], 5 + 1 + 1)  # five facetons, the curved roof, the pillar group
         self.assertFalse(res[2])  # two shells: a compound ...
@@ -183,7 +183,7 @@ class TestOtherCommands(CliTestCase):
         self.assertEqual((s["faces"], s["open_edges"], s["shells"][0]["closed"]), (10, 0, True))
 
     def test_bound_a_scene_with_presets_and_groups(self):
-        proc = run([FACETON_BIN, "bound", os.path.join(EXAMPLES, "figure2_house.json")])
+        proc = run([FACETON_BIN, "bound", os.path.join(EXAMPLES, "figure2_house_pillar.json")])
         self.assertEqual(proc.returncode, 0, proc.stderr)
         self.assertIn("17 facetons -> 17 faces", proc.stdout)
         self.assertIn("shell 2: 6 faces, closed, 0.700 m^3", proc.stdout)

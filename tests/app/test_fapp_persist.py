@@ -107,7 +107,7 @@ class TestSceneDocument(DocTestCase):
 
     def test_groups_and_presets_to_document_and_back(self):
         from FacetonWorkbench.objects.group import is_preset
-        src = os.path.join(fapp_util.EXAMPLES, "figure2_house.json")
+        src = os.path.join(fapp_util.EXAMPLES, "figure2_house_pillar.json")
         model = docio.open_scene(src, self.doc)
         self.doc.recompute()
         self.assertEqual(self.doc.UndoCount, 1)

@@ -133,7 +133,7 @@ class TestShellComponents(unittest.TestCase):
             Mesh(v1, f1[1:], ["x"] * (len(f1) - 1)),  # open
             Mesh(v1, f1, ["x"] * len(f1)),
         ]
-        for name in ("box_house.json", "l_house.json", "figure2_house.json"):
+        for name in ("box_house.json", "l_house.json", "figure2_house_pillar.json"):
             scene = load_scene(os.path.join(fapp_util.EXAMPLES, name))
             meshes.append(bound(scene.tree(), ground=scene.ground))
         self.assertEqual(len(meshes[-1].shells), 2)  # the figure-2 house and its pillar

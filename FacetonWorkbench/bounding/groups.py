@@ -96,7 +96,6 @@ from typing import Dict, List, Optional, Sequence, Tuple
 import numpy as np
 
 from . import kernel as K
-from .assemble import assemble
 from .faceton import Faceton
 from .mesh import Mesh
 from .spatial import clusters
@@ -327,22 +326,8 @@ class _Context:
 
 def _plain_in_region(ctx: _Context, facetons: List[Faceton]) -> Mesh:
     """The plain kernel (5.1) on ``facetons`` inside the tree's region (G1, G2), through
-    the kernel's ``bound_setup`` hook (a prepared Setup: region and tolerances chosen by
-    the caller)."""
-    setup = ctx.leaf_setup(facetons)
-    hook = getattr(K, "bound_setup", None)
-    if hook is not None:
-        return hook(setup)
-    # older kernels: the same steps by hand
-    polys, labels = K.initial_polygons(setup)
-    state = K.State(setup, polys, labels)
-    st = defaultdict(int)
-    if setup.n <= K.ALL_PAIRS_MAX:
-        ii, jj, dist = K._all_pairs(setup)
-        K._run_pairs(state, ii, jj, dist, st)
-    else:
-        K._banded(state, st)
-    return assemble(setup, state.polys, state.labels)
+    the kernel's ``bound_setup`` hook (the loop and assembly for a prepared Setup)."""
+    return K.bound_setup(ctx.leaf_setup(facetons))
 
 
 # ------------------------------------------------------------------------------------------

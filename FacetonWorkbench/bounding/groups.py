@@ -626,6 +626,7 @@ class _Pieces:
         return self.by_face[fi]
 
     def _apply(self, fi, k, by_face):
+        """Split the pieces of face ``fi`` that S_k enters by the plane of intersection k."""
         ctx = self.ctx
         c = self.cuts[k]
         other_owner = self.other_owner[k]
@@ -689,6 +690,10 @@ class _Pieces:
         return vid
 
     def _split(self, ids, labs, srcs, s, n, d, k, cut_src):
+        """Both sides of a convex piece cut by a plane (two-sided Sutherland-Hodgman on vertex
+        ids): vertices within eps belong to both sides, crossing points come from
+        :meth:`_vertex` (shared with neighbours), the new edge is labelled ``("k", k)`` and
+        its source is the partner faceton."""
         eps = self.ctx.eps
         m = len(ids)
         cls = [1 if x > eps else (-1 if x < -eps else 0) for x in s]
@@ -759,6 +764,8 @@ class _Pieces:
         return self.cuts[lab[1]].u
 
     def _insert_breaks(self):
+        """Make the pieces conforming: every vertex made on a line (an original edge or a
+        cut) is inserted into every piece edge on that line that holds it strictly inside."""
         if not self.breaks:
             return
         dirs = {lab: tuple(np.asarray(self._direction(lab), float).tolist()) for lab in self.breaks}

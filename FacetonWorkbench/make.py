@@ -199,13 +199,11 @@ _PRESET_LABELS = {"dual": "Dual", "triple_beam": "TripleBeam", "triple_corner": 
 def _preset_kwargs(kind, scale=None, radius=None, segments=None, sweep=None):
     from .bounding import presets
 
+    # Every kind takes scale and radius; segments and sweep shape the cylinder only and are
+    # ignored for the other kinds (a panel may offer all parameters for every kind).
     given = {"scale": scale, "radius": radius, "segments": segments, "sweep": sweep}
     allowed = presets.PARAMETERS[kind]
-    for k, v in given.items():
-        if v is not None and k not in allowed:
-            raise ValueError(f"preset {kind}: parameter {k!r} does not apply "
-                             f"(known: {', '.join(allowed)})")
-    out = {k: v for k, v in given.items() if v is not None}
+    out = {k: v for k, v in given.items() if v is not None and k in allowed}
     if "scale" in out and not isinstance(out["scale"], (int, float)):
         out["scale"] = [float(c) for c in out["scale"]]
     return out

@@ -88,10 +88,13 @@ def _raster(img, zbuf, tri: np.ndarray, color: np.ndarray, depth_test: bool = Tr
     inside = (l1 >= -1e-9) & (l2 >= -1e-9) & (l3 >= -1e-9)
     if not inside.any():
         return
-    z = l1 * az + l2 * bz + l3 * cz
-    sub_z = zbuf[y0:y1 + 1, x0:x1 + 1]
-    mask = inside & (z > sub_z) if depth_test else inside
-    sub_z[mask] = z[mask] if depth_test else sub_z[mask]
+    if depth_test:
+        z = l1 * az + l2 * bz + l3 * cz
+        sub_z = zbuf[y0:y1 + 1, x0:x1 + 1]
+        mask = inside & (z > sub_z)
+        sub_z[mask] = z[mask]
+    else:
+        mask = inside
     img[y0:y1 + 1, x0:x1 + 1][mask] = color
 
 
@@ -146,9 +149,10 @@ def render(mesh, path: Optional[str] = None, size: Tuple[int, int] = (1200, 800)
     cam = _Camera(np.vstack([geom, ground_quad]), W, H, azimuth, elevation)
 
     # sky
-    grad = np.linspace(0.0, 1.0, H)[:, None, None]
-    img = (SKY_TOP * (1 - grad) + SKY_LOW * grad) * np.ones((H, W, 1))
-    zbuf = np.full((H, W), -np.inf)
+    grad = np.linspace(0.0, 1.0, H, dtype=np.float32)[:, None, None]
+    img = np.empty((H, W, 3), dtype=np.float32)
+    img[:] = (SKY_TOP * (1 - grad) + SKY_LOW * grad).astype(np.float32)
+    zbuf = np.full((H, W), -np.inf, dtype=np.float32)
 
     # ground with a 1 m grid (grid lines drawn as thin strokes on the ground)
     gq = cam.project(ground_quad)
@@ -168,8 +172,11 @@ def render(mesh, path: Optional[str] = None, size: Tuple[int, int] = (1200, 800)
     # shadow: triangles projected onto the ground along the light
     if len(tris):
         sv = cam.project(shadow)
+        mask = np.zeros((H, W, 1), dtype=np.float32)  # union of the shadow triangles
         for tri in tris:
-            _raster(img, zbuf, sv[tri], SHADOW, depth_test=False)
+            _raster(mask, zbuf, sv[tri], 1.0, depth_test=False)
+        under = mask[..., 0] > 0
+        img[under] = SHADOW
 
     # faces
     box = set(mesh.box_faces)

@@ -64,6 +64,14 @@ class TestPresets(DocTestCase):
         self.assertEqual(len(c.Group), 9)
         self.assertEqual(sorted(set(c.FaceFacetons)), sorted(m.Name for m in c.Group))
 
+    def test_cylinder_only_parameters_are_ignored_for_other_kinds(self):
+        model = make.make_model(doc=self.doc)
+        d = make.make_preset("dual", (0, 0, 0), (0, 0, 1), parent=model, segments=5, sweep=90)
+        self.assertEqual(len(d.Group), 2)
+        make.update_preset(d, segments=7, radius=150)
+        self.assertEqual((len(d.Group), float(d.Radius)), (2, 150.0))
+        self.assertEqual(float(d.Group[0].Radius), 150.0)  # the members' disks follow
+
     def test_moving_the_group_moves_the_preset(self):
         model = make.make_model(doc=self.doc)
         d = make.make_preset("dual", (0, 0, 2500), (0, 0, 1), parent=model, scale=300)
@@ -81,7 +89,7 @@ class TestPresets(DocTestCase):
         self.assertRaises(ValueError, make.make_preset, "cylinder", (0, 0, 0), (0, 0, 1),
                           parent=model, segments=2)
         self.assertRaises(ValueError, make.make_preset, "dual", (0, 0, 0), (0, 0, 1),
-                          parent=model, segments=5)
+                          parent=model, scale=-5)
         self.assertRaises(ValueError, make.make_preset, "pyramid", (0, 0, 0), (0, 0, 1))
         self.assertEqual((len(self.doc.Objects), self.doc.UndoCount), (n, undo))
         c = make.make_preset("cylinder", (0, 0, 0), (0, 0, 1), parent=model)

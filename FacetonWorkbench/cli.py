@@ -257,6 +257,8 @@ def cmd_build(args) -> int:
         targets = [(src, args.out)]
     else:
         raise CliError(f"{src}: no such file or folder")
+    if os.path.exists(args.out) and not os.path.isdir(args.out):
+        raise CliError(f"{args.out}: --out must be a folder, and this is a file")
     ifc_type = args.ifc_type or DEFAULT_IFC_TYPE
     failures = 0
     t_all = time.perf_counter()
@@ -264,7 +266,7 @@ def cmd_build(args) -> int:
         t0 = time.perf_counter()
         try:
             report = build_one(path, out, ifc_type, png=not args.no_png)
-        except (SceneError, CliError, ValueError) as e:
+        except (SceneError, CliError, ValueError, OSError) as e:
             if len(targets) == 1:
                 raise
             print(f"faceton: error: {e}", file=sys.stderr)
@@ -343,7 +345,7 @@ def main(argv: Optional[List[str]] = None) -> int:
     args = parser().parse_args(argv)
     try:
         return args.func(args)
-    except (CliError, ValueError) as e:  # SceneError is a ValueError
+    except (CliError, ValueError, OSError) as e:  # SceneError is a ValueError
         print(f"faceton: error: {e}", file=sys.stderr)
         return 1
 

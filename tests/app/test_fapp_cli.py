@@ -157,6 +157,16 @@ class TestBadInput(CliTestCase):
         proc = self.build(os.path.join(self.tmp, "nope.json"), "--out", out)
         self.assert_clean_failure(proc, out, "nope.json")
 
+    def test_bad_options_give_one_line_and_no_output(self):
+        good = self.scene("house.json", scene_dict())
+        out = os.path.join(self.tmp, "o")
+        proc = self.build(good, "--out", out, "--ifc-type", "Spaceship")
+        self.assert_clean_failure(proc, out, "unknown IfcType 'Spaceship'")
+        blocker = self.scene("not-a-folder", "x")
+        proc = self.build(good, "--out", blocker)
+        self.assertEqual(proc.returncode, 1)
+        self.assertIn("--out must be a folder", proc.stderr)
+
     def test_earlier_outputs_are_not_replaced_by_a_failed_build(self):
         out = os.path.join(self.tmp, "keep")
         good = self.scene("house.json", scene_dict())

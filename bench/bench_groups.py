@@ -107,6 +107,17 @@ def main():
           f"intersecting {int(stats['intersecting_pairs'])}, intersections {int(stats['intersections'])}, "
           f"fronts closed {int(stats.get('closed_fronts', 0))} / open {int(stats.get('open_fronts', 0))}")
     print(f"target <= 50 ms: {'met' if t_tree <= 0.050 else 'NOT met'}")
+    # the interactive case: one room and one feature (the figure scenes in examples/)
+    from FacetonWorkbench.bounding.scene import load_scene
+    print(f"\n{'example (one feature)':32}{'tree (ms)':>10}{'plain (ms)':>12}{'ratio':>7}")
+    for name in sorted(os.listdir(os.path.join(ROOT, "examples"))):
+        if not (name.startswith("figure") and name.endswith(".json")):
+            continue
+        sc = load_scene(os.path.join(ROOT, "examples", name))
+        t = sc.tree()
+        tt, _ = best_of(lambda: bound(t, ground=sc.ground), repeat)
+        tp, _ = best_of(lambda: bound(t.facetons(), ground=sc.ground), repeat)
+        print(f"{name:32}{tt * 1e3:10.1f}{tp * 1e3:12.1f}{tt / tp:7.2f}")
 
 
 if __name__ == "__main__":

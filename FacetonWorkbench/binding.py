@@ -42,6 +42,10 @@ import FreeCAD
 from .devices import ButtonEvent, ButtonMap, Clutch, Pose, load_session
 from .objects.common import is_faceton, is_group, is_model, parent_of
 
+#: undo step names
+CARRY = "Carry faceton"      # the active disk's motion, up to and including its placing
+PLACE = "Place faceton"      # a placing with no motion before it
+
 IDLE = "idle"
 FOLLOWING = "following"      # the active faceton is carried by the device
 GRABBING = "grabbing"        # a placed faceton (or a group by its kernel) is carried
@@ -291,7 +295,7 @@ class Binding:
             self._set_state(IDLE)
             self.target = None
             return False
-        if self.mode == "absolute":
+        if self._clutch is None:            # absolute following: the disk is the device
             obj_pose = pose
         else:
             obj_pose = self._clutch.update(pose)
@@ -329,7 +333,7 @@ class Binding:
         active = self.target if self.state in (FOLLOWING, PAUSED) else active_faceton(self.model)
         if active is None:
             raise BindingError("nothing to place: there is no active faceton")
-        self._open("Place faceton")
+        self._open(PLACE)
         glob = active.getGlobalPlacement()
         if parent_of(active) is None:          # join the model: from now on it bounds
             self.model.addObject(active)
@@ -361,7 +365,7 @@ class Binding:
             return None
         self._end_gesture()                   # a follow gesture ends here
         self._open("Grab " + best.Label)
-        self._drive(best)
+        self._drive(best, grab=True)
         self._set_state(GRABBING)
         return best
 
@@ -373,6 +377,8 @@ class Binding:
         active = active_faceton(self.model)
         if active is not None:
             self._follow(active)
+            if self._clutch is None and self.last_device is not None:
+                self._apply(self.last_device)     # absolute: the disk is back on the device
         else:
             self._set_state(IDLE)
             self.target = None
@@ -410,13 +416,18 @@ class Binding:
         self._drive(obj)
         self._set_state(FOLLOWING)
 
-    def _drive(self, obj):
+    def _drive(self, obj, grab: bool = False):
         """Make ``obj`` the moved object, clutched from its current pose."""
         self.target = obj
         self._moved = False
-        if self.mode != "absolute":
-            self._clutch = Clutch(pose_of(obj.getGlobalPlacement()),
-                                  mode=self.mode, scale=self.scale)
+        if self.mode == "absolute" and not grab:
+            self._clutch = None
+        else:
+            # a grabbed object is always clutched (it must not jump onto the device); in
+            # absolute mode it is held rigidly, as a real object in the hand
+            mode = "rigid" if self.mode == "absolute" else self.mode
+            self._clutch = Clutch(pose_of(obj.getGlobalPlacement()), mode=mode,
+                                  scale=self.scale)
             self._clutch.grab(self.last_device)   # None: the next sample anchors
         skip = set()
         if is_group(obj):
@@ -444,7 +455,7 @@ class Binding:
         if _same(local, target.Placement):
             return
         if self.gesture is None:
-            self._open("Move faceton" if self.state == FOLLOWING else "Grab " + target.Label)
+            self._open(CARRY if self.state == FOLLOWING else "Grab " + target.Label)
         target.Placement = local
         self._moved = True
         if self.on_preview is not None:

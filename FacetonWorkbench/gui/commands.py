@@ -209,6 +209,7 @@ def _make_preset_command(kind, suffix, menu, tip):
             pl = placement_in_front_of_view()
             n = pl.Rotation.multVec(FreeCAD.Vector(0, 0, 1))
             doc = model.Document
+            mark = len(doc.UndoNames)
             doc.openTransaction("Add " + kind)
             try:
                 grp = presets.make_preset(kind, tuple(pl.Base), tuple(n), parent=model)
@@ -218,7 +219,8 @@ def _make_preset_command(kind, suffix, menu, tip):
                 report(e, menu)
                 return
             # the panel continues this transaction: OK commits it, Cancel aborts it
-            FreeCADGui.Control.showDialog(PresetTaskPanel(grp, transaction_open=True))
+            FreeCADGui.Control.showDialog(PresetTaskPanel(grp, transaction_open=True,
+                                                          undo_mark=mark))
 
     AddPreset.__name__ = "Add" + suffix
     return AddPreset

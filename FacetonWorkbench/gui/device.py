@@ -233,7 +233,8 @@ class DeviceController(QtCore.QObject):
         try:
             pose = stream.poll()
             for ev in stream.events():
-                if pose is not None:
+                # the newest pose goes before the event it preceded, after one it followed
+                if pose is not None and pose.timestamp <= ev.timestamp:
                     b.feed(pose)
                     pose = None
                 b.button(ev)

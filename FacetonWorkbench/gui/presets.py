@@ -4,12 +4,14 @@ Predefined groups are made and regenerated App side (``make.py``); the GUI only 
 asks for their parameters and calls these functions. Everything the GUI needs from that
 layer for presets is here, so that a change of name there is a change of one line here.
 
-Relied on (``FacetonWorkbench.make``):
+Relied on (``FacetonWorkbench.make`` and ``bounding.presets``):
 
-* ``make_preset(kind, point, normal, parent=None, scale=..., radius=..., segments=...)``
-  -> the new group object (a FacetonGroup whose members are the preset's facetons);
-* ``update_preset(group, scale=..., radius=..., segments=...)`` -> regenerates the members;
-* the group carries ``Scale``, ``Radius`` and ``Segments`` properties.
+* ``make.make_preset(kind, point, normal, parent=None, scale=, radius=, segments=, sweep=)``
+  -> the new group (a FacetonGroup with ``Preset`` = kind and its parameter properties);
+* ``make.update_preset(group, scale=, radius=, segments=, sweep=)`` -> regenerates members;
+* ``bounding.presets.PARAMETERS[kind]``: which parameters a kind takes;
+* the group's properties ``Preset``, ``Scale`` (Vector, mm), ``Radius``, ``Segments``,
+  ``Sweep``.
 """
 
 from __future__ import annotations
@@ -33,7 +35,10 @@ PRESETS = (
                        "a curved roof")),
 )
 
-PARAMS = ("Scale", "Radius", "Segments")
+def parameters(kind: str):
+    """The parameter names (``scale``, ``radius``, ``segments``, ``sweep``) of ``kind``."""
+    from ..bounding import presets
+    return tuple(presets.PARAMETERS[kind])
 
 
 def available() -> bool:
@@ -55,7 +60,7 @@ def make_preset(kind: str, point, normal, parent=None, **params):
 
 
 def is_preset(obj) -> bool:
-    return all(p in getattr(obj, "PropertiesList", ()) for p in PARAMS)
+    return bool(getattr(obj, "Preset", ""))
 
 
 def update_preset(group, **params):
@@ -71,3 +76,27 @@ def update_preset(group, **params):
         if name in group.PropertiesList:
             setattr(group, name, v)
     return group
+
+
+def set_parameters(group, values: dict) -> None:
+    """Write ``values`` (``scale`` [x, y, z] mm, ``radius``, ``segments``, ``sweep``) into
+    the group's properties, changing only what differs."""
+    import FreeCAD
+    for key, prop in (("scale", "Scale"), ("radius", "Radius"), ("segments", "Segments"),
+                      ("sweep", "Sweep")):
+        if key not in values or prop not in group.PropertiesList:
+            continue
+        v = values[key]
+        if key == "scale":
+            v = FreeCAD.Vector(*v)
+            if group.Scale.isEqual(v, 1e-9):
+                continue
+        elif key == "segments":
+            v = int(v)
+            if int(group.Segments) == v:
+                continue
+        else:
+            cur = getattr(group, prop)
+            if abs(float(getattr(cur, "Value", cur)) - float(v)) < 1e-12:
+                continue
+        setattr(group, prop, v)

@@ -32,8 +32,6 @@ SHELL = (0.93, 0.90, 0.84)
 OPEN_EDGE = (0.95, 0.05, 0.05)
 BOX_FACE = (1.0, 0.55, 0.05)
 
-#: properties of predefined groups (their members are drawn as placed facetons, not red)
-_PRESET_PROPS = ("Preset", "Kind", "Segments")
 
 
 def attach(obj):
@@ -55,8 +53,7 @@ def attach(obj):
 
 def is_custom_group(obj) -> bool:
     """A group the user made (red members, kernel handle), not a predefined one."""
-    return role(obj) == "FacetonGroup" and not any(p in obj.PropertiesList
-                                                   for p in _PRESET_PROPS)
+    return role(obj) == "FacetonGroup" and not getattr(obj, "Preset", "")
 
 
 def faceton_look(obj):
@@ -222,6 +219,14 @@ class ViewProviderFacetonGroup(_Base):
         vobj.RootNode.addChild(self.overlay_switch)
         self._saved_mode = None
         self.refresh()
+        self.refresh_members()
+
+    def refresh_members(self):
+        """Re-colour the member facetons (membership or kernel changed)."""
+        for m in getattr(self.Object, "Group", []):
+            vp = getattr(getattr(m, "ViewObject", None), "Proxy", None)
+            if isinstance(vp, ViewProviderFaceton):
+                vp.refresh()
 
     def claimChildren(self):
         obj = getattr(self, "Object", None)
@@ -231,10 +236,7 @@ class ViewProviderFacetonGroup(_Base):
         if prop == "Shape":
             self.refresh()
         elif prop in ("Group", "Kernel"):
-            for m in getattr(obj, "Group", []):
-                vp = getattr(getattr(m, "ViewObject", None), "Proxy", None)
-                if isinstance(vp, ViewProviderFaceton):
-                    vp.refresh()
+            self.refresh_members()
 
     def onChanged(self, vobj, prop):
         pass

@@ -50,16 +50,22 @@ def shot(name, w=1000, h=700, iso=True):
 
 
 def answer_file_dialog(path, timeout=10.0):
-    """Fill in and accept the next modal file dialog, as a user would."""
+    """Fill in and accept the next modal file dialog, as a user would: type the path, press
+    OK, and again if the dialog was still loading its folder and did not take it."""
     deadline = time.monotonic() + timeout
+    state = {"answered": False}
 
     def poll():
         dlg = QtGui.QApplication.activeModalWidget()
         if isinstance(dlg, QtGui.QFileDialog):
-            dlg.selectFile(path)
+            edit = dlg.findChild(QtGui.QLineEdit, "fileNameEdit")   # the "File name:" box
+            edit.setText(path)
             dlg.accept()
-        elif time.monotonic() < deadline:
-            QtCore.QTimer.singleShot(50, poll)
+            state["answered"] = True
+        elif state["answered"]:
+            return                      # gone: done
+        if time.monotonic() < deadline:
+            QtCore.QTimer.singleShot(100, poll)
 
     QtCore.QTimer.singleShot(50, poll)
 
@@ -80,6 +86,9 @@ def roof_and_grab_session():
         s = i / 30
         recs.append({"t": round(t, 4), "p": [2000 * s, 1500 * s, 2500 * s], "q": q})
         t += 0.01
+    for i in range(10):             # a user holds still to press a button
+        recs.append({"t": round(t, 4), "p": [2000, 1500, 2500], "q": q})
+        t += 0.01
     recs += [{"t": round(t, 4), "button": 1, "pressed": True},
              {"t": round(t + 0.01, 4), "button": 1, "pressed": False}]
     t += 0.02
@@ -87,10 +96,16 @@ def roof_and_grab_session():
         s = i / 20
         recs.append({"t": round(t, 4), "p": [2000 + 1900 * s, 1500, 2500 - 1250 * s], "q": q})
         t += 0.01
+    for i in range(10):
+        recs.append({"t": round(t, 4), "p": [3900, 1500, 1250], "q": q})
+        t += 0.01
     recs.append({"t": round(t, 4), "button": 0, "pressed": True})
     t += 0.01
     for i in range(1, 21):          # the wall follows: +1000 mm in x
         recs.append({"t": round(t, 4), "p": [3900 + 50 * i, 1500, 1250], "q": q})
+        t += 0.01
+    for i in range(10):
+        recs.append({"t": round(t, 4), "p": [4900, 1500, 1250], "q": q})
         t += 0.01
     recs.append({"t": round(t, 4), "button": 0, "pressed": False})
     recs.append({"t": round(t + 0.01, 4), "p": [4900, 1500, 1250], "q": q})
@@ -167,3 +182,326 @@ class TestWorkbench(GuiCase):
         mw.resize(1400, 900)
         process(0.2)
         mw.grab().save(os.path.join(SHOTS, "gui_window.png"))
+
+
+class TestModelCommands(GuiCase):
+    def test_new_model_then_add_faceton_in_front_of_the_view(self):
+        from FacetonWorkbench.objects.common import is_faceton, is_model
+        self.run_command("Faceton_NewModel")
+        models = [o for o in self.doc.Objects if is_model(o)]
+        self.assertEqual(len(models), 1)
+        self.assertIn(models[0], FreeCADGui.Selection.getSelection())
+        view = FreeCADGui.ActiveDocument.ActiveView
+        view.viewFront()
+        process()
+        self.run_command("Faceton_AddFaceton")
+        fs = [o for o in models[0].Group if is_faceton(o)]
+        self.assertEqual(len(fs), 1)
+        n = fs[0].Placement.Rotation.multVec(FreeCAD.Vector(0, 0, 1))
+        d = FreeCAD.Vector(view.getViewDirection())
+        self.assertAlmostEqual(n.dot(d), -1.0, places=6, msg="the new faceton faces the viewer")
+        self.assertEqual(self.colour(fs[0]), (0.62, 0.62, 0.64))
+        self.assertEqual(len(self.doc.UndoNames), 2, self.doc.UndoNames)
+
+    def test_open_box_shows_open_edges_and_box_faces_then_closes(self):
+        model, f = self.box(roof=False)
+        vp = model.ViewObject.Proxy
+        mesh = model.Proxy.mesh
+        self.assertGreater(len(mesh.open_edges), 0)
+        self.assertEqual(vp.edge_lines.coordIndex.getNum(), 3 * len(mesh.open_edges))
+        self.assertGreater(vp.box_faces.coordIndex.getNum(), 0)
+        for o in f.values():
+            self.assertEqual(self.colour(o), (0.62, 0.62, 0.64), o.Label)
+        shot("gui_open_box")
+        from FacetonWorkbench import make
+        make.make_faceton(ROOF[1], ROOF[2], parent=model, label="roof")
+        self.doc.recompute()
+        process()
+        self.assertTrue(model.Closed)
+        self.assertEqual(vp.edge_lines.coordIndex.getNum(), 0, "a closed box has no open edge")
+        self.assertEqual(vp.box_faces.coordIndex.getNum(), 0)
+        shot("gui_closed_box")
+
+    def test_group_set_kernel_ungroup(self):
+        from FacetonWorkbench.gui.viewproviders import GRAY, RED
+        red, gray = tuple(round(c, 2) for c in RED), tuple(round(c, 2) for c in GRAY)
+        model, f = self.box(roof=True)
+        self.select(f["west"], f["south"], f["north"])
+        self.run_command("Faceton_Group")
+        grp = [o for o in model.Group if o.Name.startswith("Group")][0]
+        self.assertIs(grp.Kernel, f["west"])
+        self.assertEqual(self.colour(f["west"]), gray)
+        self.assertEqual(self.colour(f["south"]), red)
+        self.assertEqual(f["west"].ViewObject.Proxy.ring_switch.whichChild.getValue(), 0)
+        self.assertEqual(f["south"].ViewObject.Proxy.ring_switch.whichChild.getValue(), -1)
+        self.assertEqual(self.colour(f["east"]), gray, "not a member")
+        shot("gui_group")
+        self.select(f["south"])
+        self.run_command("Faceton_SetKernel")
+        self.assertIs(grp.Kernel, f["south"])
+        self.assertEqual(self.colour(f["south"]), gray)
+        self.assertEqual(self.colour(f["west"]), red)
+        self.assertTrue(model.Closed, "grouping keeps the model closed")
+        self.select(grp)
+        name = grp.Name
+        self.run_command("Faceton_Ungroup")
+        self.assertIsNone(self.doc.getObject(name))
+        for n in ("west", "south", "north"):
+            self.assertIn(f[n], model.Group)
+            self.assertEqual(self.colour(f[n]), gray)
+        self.assertTrue(f["west"].getGlobalPlacement().Base.isEqual(
+            FreeCAD.Vector(0, 1500, 1250), 1e-6))
+        self.doc.recompute()
+        self.assertTrue(model.Closed)
+
+    def test_to_solids_closed_and_open(self):
+        model, f = self.box(roof=False)
+        n = len(self.doc.Objects)
+        self.select(model)
+        self.run_command("Faceton_ToSolids")          # open: reported, nothing made
+        self.assertEqual(len(self.doc.Objects), n)
+        from FacetonWorkbench import make
+        make.make_faceton(ROOF[1], ROOF[2], parent=model)
+        self.doc.recompute()
+        self.run_command("Faceton_ToSolids")
+        solids = [o for o in self.doc.Objects if o.TypeId == "Part::Feature"]
+        self.assertEqual(len(solids), 1)
+        self.assertAlmostEqual(solids[0].Shape.Volume, BOX_VOLUME, delta=1.0)
+        self.assertTrue(solids[0].Shape.isValid())
+
+    def test_export_ifc_through_the_file_dialog(self):
+        from FacetonWorkbench import bim
+        model, f = self.box(roof=True)
+        path = os.path.join(self.tmp, "box.ifc")
+        self.select(model)
+        answer_file_dialog(path)
+        self.run_command("Faceton_ExportIFC")
+        self.assertTrue(os.path.isfile(path), "the IFC file is written")
+        elements = bim.read_ifc(path)
+        self.assertGreaterEqual(len(elements), 1)
+        vols = [e.get("volume") for e in elements if e.get("volume")]
+        self.assertTrue(any(abs(v - BOX_VOLUME) < 1e3 for v in vols), elements)
+
+    def test_snapping_toggle_and_preferences_page(self):
+        from FacetonWorkbench.gui.common import DEFAULTS, pref, ui_file
+        before = pref("SnapEnabled")
+        action = [a for a in FreeCADGui.getMainWindow().findChildren(QtGui.QAction)
+                  if a.objectName() == "Faceton_ToggleSnap"][0]
+        self.assertTrue(action.isCheckable())
+        action.trigger()                      # what a click on the toolbar button does
+        process()
+        self.assertEqual(pref("SnapEnabled"), not before)
+        self.assertEqual(action.isChecked(), not before)
+        action.trigger()
+        process()
+        self.assertEqual(pref("SnapEnabled"), before)
+        form = FreeCADGui.PySideUic.loadUi(ui_file("preferences"))
+        entries = {}
+        for w in form.findChildren(QtGui.QWidget):
+            e = w.property("prefEntry")
+            if e:
+                e = bytes(e).decode() if not isinstance(e, str) else e
+                entries[e] = w
+                path = w.property("prefPath")
+                path = bytes(path).decode() if not isinstance(path, str) else path
+                self.assertEqual(path, "Mod/FacetonWorkbench")
+                self.assertTrue(type(w).__name__ != "QWidget")
+        self.assertEqual(set(entries), set(DEFAULTS), "every preference is on the page")
+        # the page's defaults are the code's defaults
+        self.assertAlmostEqual(entries["SnapAngle"].value(), DEFAULTS["SnapAngle"])
+        self.assertEqual(entries["RateHz"].value(), DEFAULTS["RateHz"])
+
+
+class TestDevice(GuiCase):
+    def tearDown(self):
+        from FacetonWorkbench.gui.common import DEFAULTS, set_pref
+        for k in ("SourceKind", "SourcePort"):
+            set_pref(k, DEFAULTS[k])
+        super().tearDown()
+
+    def faceton_threads(self):
+        import threading
+        return [t.name for t in threading.enumerate() if t.name.startswith("faceton-")
+                and t.is_alive()]
+
+    def test_missing_device_gives_a_clear_status_and_stops_cleanly(self):
+        from FacetonWorkbench.gui.common import set_pref
+        from FacetonWorkbench.gui.device import controller
+        self.box()
+        set_pref("SourceKind", 1)                       # serial
+        set_pref("SourcePort", "/dev/faceton-no-such-port")
+        self.run_command("Faceton_ConnectDevice")
+        ctl = controller()
+        self.assertTrue(ctl.connected)
+        process(1.0)
+        label = FreeCADGui.getMainWindow().findChild(QtGui.QLabel, "FacetonDeviceStatus")
+        self.assertIn("faceton-no-such-port", label.text())
+        self.assertNotIn("connected,", label.text())
+        t0 = time.monotonic()
+        self.run_command("Faceton_DisconnectDevice")
+        self.assertLess(time.monotonic() - t0, 5.0)
+        self.assertFalse(ctl.connected)
+        self.assertEqual(self.faceton_threads(), [])
+        self.assertIn("not connected", label.text())
+
+    def test_bad_url_and_no_model_are_refused(self):
+        from FacetonWorkbench.gui.device import controller
+        ctl = controller()
+        self.assertFalse(ctl.connect_device("serial:/dev/x?format=nonsense"))  # no model yet
+        self.box()
+        self.assertFalse(ctl.connect_device("nonsense"))
+        self.assertFalse(ctl.connect_device("serial:/dev/x?format=nonsense"))
+        self.assertFalse(ctl.connect_device("replay:" + os.path.join(self.tmp, "none.jsonl")))
+        bad = os.path.join(self.tmp, "bad.jsonl")
+        with open(bad, "w") as fh:
+            fh.write("this is not a session\n")
+        self.assertFalse(ctl.connect_device("replay:" + bad))
+        self.assertFalse(ctl.connected)
+        self.assertEqual(self.faceton_threads(), [])
+
+    def test_replayed_session_places_grabs_and_undoes_in_the_gui(self):
+        from FacetonWorkbench.gui.device import SPACEBALL, controller
+        model, f = self.box(roof=False)
+        path = os.path.join(self.tmp, "session.jsonl")
+        write_session(path, roof_and_grab_session())
+        self.select(model)
+        sb = FreeCAD.ParamGet(SPACEBALL)
+        sb.SetBool("Translations", True)
+        answer_file_dialog(path)
+        self.run_command("Faceton_ReplaySession")
+        ctl = controller()
+        self.assertTrue(ctl.connected)
+        self.assertFalse(sb.GetBool("Translations", True), "camera paused while driving")
+        self.assertTrue(ctl.drain(30.0), "the replay ends")
+        self.assertTrue(model.Closed, "the placed roof closes the box")
+        self.assertAlmostEqual(model.Volume, 5000.0 * 3000.0 * 2500.0, delta=10.0,
+                               msg="the grabbed east wall moved out by 1 m")
+        self.assertAlmostEqual(f["east"].Placement.Base.x, 5000.0, delta=1e-6)
+        self.assertGreater(len(ctl.frames), 0, "the drag was previewed from the kernel")
+        active = [o for o in self.doc.Objects if getattr(o, "State", "") == "Active"]
+        self.assertEqual(len(active), 1)
+        self.assertGreater(active[0].Placement.Base.x, 4800.0, "the new disk follows")
+        shot("gui_replay_result")
+        self.run_command("Faceton_DisconnectDevice")
+        self.assertTrue(sb.GetBool("Translations", False), "camera motion restored")
+        names = list(self.doc.UndoNames)
+        from FacetonWorkbench import binding
+        self.assertEqual(names[:4], [binding.CARRY, "Grab east", binding.CARRY, binding.CARRY],
+                         "one undo step per gesture, none per pose")
+        grab = [n for n in names if n.startswith("Grab")]
+        self.assertEqual(len(grab), 1, names)
+        # undo back to before the grab: one step for the disk's last move, one for the grab
+        for _ in range(len(names)):
+            if self.doc.UndoNames[0].startswith("Grab"):
+                break
+            self.doc.undo()
+        self.assertTrue(self.doc.UndoNames[0].startswith("Grab"), self.doc.UndoNames)
+        self.doc.undo()
+        self.doc.recompute()
+        self.assertAlmostEqual(f["east"].Placement.Base.x, 4000.0, delta=1e-6)
+        self.assertAlmostEqual(model.Volume, BOX_VOLUME, delta=10.0)
+        self.doc.undo()            # carrying the new disk to the wall
+        self.doc.undo()            # carrying the roof up, and placing it
+        self.doc.recompute()
+        self.assertFalse(model.Closed)
+        self.assertEqual(len(model.Group), len(BOX), "the roof left the model")
+
+    def test_drag_preview_is_a_coin_mesh_and_shells_come_back(self):
+        from FacetonWorkbench.devices import Pose
+        from FacetonWorkbench.gui.device import controller
+        model, f = self.box(roof=True)
+        path = os.path.join(self.tmp, "anchor.jsonl")
+        write_session(path, [{"t": 0.0, "p": [0, 0, 0], "q": [1, 0, 0, 0]}])
+        ctl = controller()
+        self.assertTrue(ctl.connect_device("replay:" + path, model=model))
+        self.assertTrue(ctl.drain(10.0))
+        b = ctl.binding
+        b.target.Placement = FreeCAD.Placement(FreeCAD.Vector(2000, 1500, 2400),
+                                               FreeCAD.Rotation())
+        b._drive(b.target)
+        b.feed(Pose((0, 0, 0)))
+        self.assertIs(b.grab(), f["roof"])
+        for i in range(1, 11):
+            b.feed(Pose((0, 0, 150.0 * i)))
+            ctl.pump()
+        vp = model.ViewObject.Proxy
+        self.assertEqual(vp.ViewObject.SwitchNode.whichChild.getValue(), -1, "shell hidden")
+        self.assertIsNotNone(ctl.preview)
+        self.assertEqual(ctl.preview.faces.coordIndex.getNum()
+                         + ctl.preview.box_faces.coordIndex.getNum() > 0, True)
+        self.assertAlmostEqual(model.Shape.BoundBox.ZMax, 2500.0, places=3,
+                               msg="no B-rep rebuild while dragging")
+        shot("gui_drag_preview")
+        b.release()
+        process()
+        self.assertIsNone(ctl.preview)
+        self.assertNotEqual(vp.ViewObject.SwitchNode.whichChild.getValue(), -1)
+        self.assertAlmostEqual(model.Shape.BoundBox.ZMax, 4000.0, places=3)
+        self.assertAlmostEqual(model.Volume, 4000.0 * 3000.0 * 4000.0, delta=10.0)
+
+
+def task_button(which):
+    """The OK or Cancel button of the open task panel, as the user sees it."""
+    for box in FreeCADGui.getMainWindow().findChildren(QtGui.QDialogButtonBox):
+        b = box.button(which)
+        if b is not None and b.isVisible():
+            return b
+    return None
+
+
+class TestPresets(GuiCase):
+    def panel_form(self):
+        forms = [w for w in QtGui.QApplication.allWidgets()
+                 if w.objectName() == "FacetonPresetPanel" and w.isVisible()]
+        self.assertEqual(len(forms), 1, "one parameters panel is open")
+        return forms[0]
+
+    def test_each_predefined_group_with_its_task_panel(self):
+        from FacetonWorkbench.gui import presets
+        from FacetonWorkbench.objects.common import is_faceton
+        if not presets.available():
+            self.skipTest(presets.missing_message())
+        model, f = self.box(roof=True)
+        self.select(model)
+        counts = {}
+        for kind, suffix, _, _ in presets.PRESETS:
+            n, undo = len(model.Group), len(self.doc.UndoNames)
+            self.run_command("Faceton_Add" + suffix)
+            form = self.panel_form()
+            grp = model.Group[-1]
+            self.assertEqual(grp.Preset, kind)
+            form.findChild(QtGui.QDoubleSpinBox, "ScaleX").setValue(900.0)   # live preview
+            process()
+            self.assertAlmostEqual(grp.Scale.x, 900.0)
+            if kind == "cylinder":
+                form.findChild(QtGui.QSpinBox, "Segments").setValue(7)
+                process()
+                self.assertEqual(len([m for m in grp.Group if is_faceton(m)]), 7)
+            task_button(QtGui.QDialogButtonBox.Ok).click()
+            process()
+            self.assertFalse(FreeCADGui.Control.activeDialog())
+            self.assertEqual(len(model.Group), n + 1, kind)
+            self.assertEqual(len(self.doc.UndoNames), undo + 1, "add + edits: one undo step")
+            counts[kind] = len(grp.Group)
+        self.assertEqual(counts["dual"], 2)
+        self.assertEqual(counts["quad_pillar"], 4)
+        self.doc.recompute()
+        shot("gui_presets")
+        # Cancel on an add removes the new group again
+        n = len(model.Group)
+        self.run_command("Faceton_AddDual")
+        self.panel_form()
+        task_button(QtGui.QDialogButtonBox.Cancel).click()
+        process()
+        self.assertEqual(len(model.Group), n)
+        # edit an existing group, then cancel: the parameters come back
+        pillar = [o for o in model.Group if getattr(o, "Preset", "") == "quad_pillar"][0]
+        self.select(pillar)
+        self.run_command("Faceton_EditPreset")
+        form = self.panel_form()
+        form.findChild(QtGui.QDoubleSpinBox, "ScaleZ").setValue(5000.0)
+        process()
+        self.assertAlmostEqual(pillar.Scale.z, 5000.0)
+        task_button(QtGui.QDialogButtonBox.Cancel).click()
+        process()
+        self.assertAlmostEqual(pillar.Scale.z, 300.0)

@@ -19,6 +19,14 @@ RESULTS = os.environ.get("FACETON_GUI_RESULTS", "/tmp/faceton_gui_results.txt")
 os.environ.setdefault("FACETON_GUI_NO_DIALOGS", "1")
 
 
+def _flatten(suite):
+    for t in suite:
+        if hasattr(t, "__iter__"):
+            yield from _flatten(t)
+        else:
+            yield t
+
+
 def _run():
     import unittest
     out = open(RESULTS, "w")
@@ -26,6 +34,9 @@ def _run():
     try:
         import gui_tests
         suite = unittest.defaultTestLoader.loadTestsFromModule(gui_tests)
+        only = os.environ.get("FACETON_GUI_ONLY")      # a substring of test ids, for debugging
+        if only:
+            suite = unittest.TestSuite(t for t in _flatten(suite) if only in t.id())
 
         class Result(unittest.TextTestResult):
             def addSuccess(self, test):
@@ -71,8 +82,28 @@ def _run():
         os._exit(code)
 
 
+def _watchdog(seconds):
+    """A hung test (a dialog nobody answers, an endless loop) still ends the run."""
+    import threading
+
+    def fire():
+        import faulthandler
+        with open(RESULTS, "a") as f:
+            f.write(f"FAIL watchdog: the GUI tests did not finish in {seconds} s\n")
+        with open(RESULTS + ".tracebacks", "a") as f:
+            f.write("== watchdog: stacks of all threads\n")
+            f.flush()
+            faulthandler.dump_traceback(f, all_threads=True)
+        os._exit(3)
+
+    t = threading.Timer(seconds, fire)
+    t.daemon = True
+    t.start()
+
+
 def _start():
     from PySide import QtCore
+    _watchdog(float(os.environ.get("FACETON_GUI_TIMEOUT", "600")))
     QtCore.QTimer.singleShot(200, _run)
 
 

@@ -96,6 +96,7 @@ from typing import Dict, List, Optional, Sequence, Tuple
 import numpy as np
 
 from . import kernel as K
+from .assemble import assemble
 from .faceton import Faceton
 from .mesh import Mesh
 from .spatial import clusters
@@ -330,6 +331,48 @@ def _plain_in_region(ctx: _Context, facetons: List[Faceton]) -> Mesh:
     return K.bound_setup(ctx.leaf_setup(facetons))
 
 
+def _plain_batch(ctx: _Context, sets: List[List[Faceton]]) -> List[Mesh]:
+    """:func:`_plain_in_region` for many disjoint sets at once (the leaves of a tree).
+
+    One Setup, one set of initial polygons and one pair loop for all sets, with pairs only
+    inside each set; then one assembly per set. The sets do not interact, and the pairs of
+    each set are processed in its own order (distance, then geometric rank: the global
+    rank orders a set's facetons as its own rank does), so every mesh is the one
+    :func:`_plain_in_region` gives. Uses the kernel's list-based loop when it has one,
+    otherwise bounds the sets one by one."""
+    if len(sets) < 2 or not hasattr(K, "ListState") or sum(len(x) for x in sets) > 4000 \
+            or max(len(x) for x in sets) > K.ALL_PAIRS_MAX:
+        return [_plain_in_region(ctx, x) for x in sets]
+    allf = [f for x in sets for f in x]
+    setup = ctx.leaf_setup(allf)
+    polys, labels = K.initial_polygons(setup)
+    state = K.ListState(setup, polys, labels)
+    ii, jj, starts = [], [], []
+    o = 0
+    for x in sets:
+        a, b = np.triu_indices(len(x), k=1)
+        ii.append(a + o)
+        jj.append(b + o)
+        starts.append(o)
+        o += len(x)
+    ii = np.concatenate(ii)
+    jj = np.concatenate(jj)
+    if len(ii):
+        diff = setup.P[ii] - setup.P[jj]
+        dist = np.sqrt(np.einsum("ij,ij->i", diff, diff))
+        dq = np.rint(dist / setup.quantum).astype(np.int64)
+        order = K._order(setup, ii, jj, dq)
+        state.run(ii[order], jj[order], dist[order], defaultdict(int))
+    out = []
+    for x, o in zip(sets, starts):
+        sub = ctx.leaf_setup(x)
+        n = len(x)
+        sp = state.polys[o:o + n]
+        sl = [[l - o if l >= 0 else l for l in labs] for labs in state.labels[o:o + n]]
+        out.append(assemble(sub, sp, sl))
+    return out
+
+
 # ------------------------------------------------------------------------------------------
 # units: a mesh being trimmed, with its kernels
 # ------------------------------------------------------------------------------------------
@@ -437,6 +480,17 @@ def bound_group(root: Group, ground: float = 0.0, margin: float | None = None,
             stats.update({"groups": 1, "leaf_seconds": time.perf_counter() - t0})
         return mesh
     ctx = _Context(root, ground, margin)
+    # every leaf of the tree (leaf groups, and the loose facetons of the other groups) is
+    # bounded by the plain kernel first, all in one batch
+    leaves = []
+    for g in root.groups():
+        loose = [c for c in g.children if isinstance(c, Faceton)]
+        if loose:
+            leaves.append((g, loose))
+    t = time.perf_counter()
+    meshes = _plain_batch(ctx, [x for _, x in leaves])
+    ctx.leaf = {id(g): m for (g, _), m in zip(leaves, meshes)}
+    ctx.stats["leaf_seconds"] += time.perf_counter() - t
     mesh = _bound_node(ctx, root)
     if stats is not None:
         stats.update(ctx.stats)
@@ -448,16 +502,11 @@ def _bound_node(ctx: _Context, g: Group) -> Mesh:
     """The mesh of group ``g``: leaves by the plain kernel (G2), others by pairs of units."""
     ctx.stats["groups"] += 1
     if g.is_leaf:
-        t = time.perf_counter()
-        m = _plain_in_region(ctx, list(g.children))
-        ctx.stats["leaf_seconds"] += time.perf_counter() - t
-        return m
+        return ctx.leaf[id(g)]
     loose = [c for c in g.children if isinstance(c, Faceton)]
     units = []
     if loose:
-        t = time.perf_counter()
-        m = _plain_in_region(ctx, loose)
-        ctx.stats["leaf_seconds"] += time.perf_counter() - t
+        m = ctx.leaf[id(g)]
         idx = [ctx.index[f.name] for f in loose]
         units.append(_Unit(ctx, m, idx, True, g.name, idx))
     for c in g.children:

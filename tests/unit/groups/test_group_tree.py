@@ -163,3 +163,16 @@ def test_deleting_a_group_deletes_its_members():
         tree.without("nope")
     grown = smaller.with_child(p)
     assert signature(bound(grown)) == signature(bound(Group("root", tuple(fs) + (p,))))
+
+
+def test_batched_leaves_equal_leaves_one_by_one():
+    """The leaves of a tree are bounded in one kernel run; each mesh must be the one the
+    kernel gives for that leaf alone (in the tree's region)."""
+    from FacetonWorkbench.bounding import groups as G
+    sets = [box(f"b{k}", (k * 700, 0, 0), (k * 700 + 1500, 1000 + 300 * k, 2000)) for k in range(4)]
+    sets.append(tangent_polytope(12, radius=800, centre=(500.0, 400.0, 1500.0), seed=5)[0])
+    root = Group("root", tuple(Group(f"g{k}", tuple(s), s[0].name) for k, s in enumerate(sets)))
+    ctx = G._Context(root, 0.0, None)
+    batch = G._plain_batch(ctx, sets)
+    for s, m in zip(sets, batch):
+        assert signature(m) == signature(G._plain_in_region(ctx, s))

@@ -907,8 +907,8 @@ class _Graph:
 
     ``adj[p]`` lists ``(q, barrier, midpoint)``: ``barrier`` is the tuple of intersections
     whose S holds the shared edge (a cut edge, or a seam between two faces of one faceton),
-    else None. ``touch[p]``: the intersections
-    piece p touches (for arriving). ``comp[p]``: connected component over all edges."""
+    else None. ``touch[p]``: the intersections piece p touches (for arriving).
+    ``comp[p]``: connected component over all edges (computed when asked)."""
 
     def __init__(self, ctx: _Context, pc: _Pieces):
         self.ctx = ctx
@@ -938,45 +938,52 @@ class _Graph:
         # contacts of original edges with the intersections of their face (G8)
         seam: Dict[tuple, set] = {}
         owner = pc.U.owner
+        # every (original edge of a cut face, cut of that face) pair, tested in one go
+        rows = []   # (piece, a, b)
+        rk = []     # row index, cut index
         for fi, ks in pc.face_cuts.items():
-            rows = []  # (piece, a, b) for the original edges of the face's pieces
             for pi in pc.face_pieces(fi):
                 ids, labs = pc.pieces[pi][0], pc.pieces[pi][1]
                 m = len(ids)
                 for i in range(m):
                     if labs[i][0] != "k":  # cut edges are handled below
+                        r = len(rows)
                         rows.append((pi, ids[i], ids[(i + 1) % m]))
-            if not rows:
-                continue
-            o = [pc.other_owner[k] for k in ks]
+                        rk.extend((r, k) for k in ks)
+        if rk:
+            rk_a = np.array(rk, dtype=np.int64)
+            o = np.asarray(pc.other_owner, dtype=np.int64)[rk_a[:, 1]]
             n, d = ctx.N[o], ctx.D[o]
-            Pa = np.array([V[a] for _, a, _ in rows])
-            Pb = np.array([V[b] for _, _, b in rows])
-            on = (np.abs(Pa @ n.T - d) <= merge) & (np.abs(Pb @ n.T - d) <= merge)
-            for r, j in zip(*np.nonzero(on)):
+            ends = np.array([(a, b) for _, a, b in rows], dtype=np.int64)[rk_a[:, 0]]
+            Vn = np.asarray(V, dtype=float)
+            on = (np.abs(np.einsum("ij,ij->i", Vn[ends[:, 0]], n) - d) <= merge) & \
+                 (np.abs(np.einsum("ij,ij->i", Vn[ends[:, 1]], n) - d) <= merge)
+            for r, k in rk_a[on].tolist():
                 pi, a, b = rows[r]
-                k = ks[j]
                 ov, within = on_cut(k, a, b)
                 if ov > merge:
                     self.touch[pi].add(k)
                     if within:
                         seam.setdefault((a, b) if a < b else (b, a), set()).add(k)
+        pieces = pc.pieces
         for (a, b), users in edge_users.items():
             # an existing edge between two faces of one faceton (a seam left by an earlier
             # cut) lying within S is a cut through that faceton's surface: a barrier
-            barrier = set(seam.get((a, b), ()))
-            for pi, i in users:
-                lab = pc.pieces[pi][1][i]
-                if lab[0] == "k":
-                    for k in pc.line_group[lab[1]]:
+            bset = seam.get((a, b))
+            cut_users = [(pi, pieces[pi][1][i][1]) for pi, i in users if pieces[pi][1][i][0] == "k"]
+            barrier = None
+            if cut_users or bset:
+                bs = set(bset) if bset else set()
+                for pi, k0 in cut_users:
+                    for k in pc.line_group[k0]:
                         ov, within = on_cut(k, a, b)
                         if ov > merge:
                             self.touch[pi].add(k)
                             if within:
-                                barrier.add(k)
-            # an edge within several intersections on one line (one plane, several faces)
-            # is one barrier: closed when the other unit arrived at any of them
-            barrier = tuple(sorted(barrier)) or None
+                                bs.add(k)
+                # an edge within several intersections on one line (one plane, several
+                # faces) is one barrier: closed when the other unit arrived at any of them
+                barrier = tuple(sorted(bs)) or None
             if len(users) < 2:
                 continue
             va, vb = V[a], V[b]
@@ -992,20 +999,27 @@ class _Graph:
                     self.adj[q].append((p, bar, mid))
         self.reached = [False] * npieces
         self.dist = [math.inf] * npieces
-        parent = list(range(npieces))
+        self._comp = None
 
-        def find(i):
-            while parent[i] != i:
-                parent[i] = parent[parent[i]]
-                i = parent[i]
-            return i
+    @property
+    def comp(self) -> List[int]:
+        """Connected component of each piece over all edges, barriers included (G6)."""
+        if self._comp is None:
+            parent = list(range(len(self.adj)))
 
-        for p in range(npieces):
-            for q, _, _ in self.adj[p]:
-                rp, rq = find(p), find(q)
-                if rp != rq:
-                    parent[rq] = rp
-        self.comp = [find(p) for p in range(npieces)]
+            def find(i):
+                while parent[i] != i:
+                    parent[i] = parent[parent[i]]
+                    i = parent[i]
+                return i
+
+            for p, lst in enumerate(self.adj):
+                for q, _, _ in lst:
+                    rp, rq = find(p), find(q)
+                    if rp != rq:
+                        parent[rq] = rp
+            self._comp = [find(p) for p in range(len(self.adj))]
+        return self._comp
 
 
 def _point_poly_dist(p, pts, n) -> float:

@@ -98,13 +98,28 @@ class ViewProviderFaceton(_Base):
 
     def __init__(self, vobj):
         super().__init__(vobj)
-        vobj.LineWidth = 2.0
+        if "Disk" not in vobj.getEnumerationsOfProperty("DisplayMode"):
+            vobj.DisplayMode = vobj.listDisplayModes()
+        vobj.DisplayMode = "Disk"
 
     def attach(self, vobj):
         self.ViewObject = vobj
         self.Object = vobj.Object
+        # The disk is drawn by Coin a hair in front of the faceton's plane (along its
+        # normal, i.e. out of the building), so it stays visible on the shaded face it
+        # bounds instead of z-fighting with it; Part's own face of the disk lies under it.
         self.extra = coin.SoSeparator()
-        self.extra.setName("FacetonExtra")
+        self.extra.setName("FacetonDisk")
+        # members of groups are drawn at their *document* placement: reset what the parent
+        # chain applied and place the disk ourselves (groups do not nest their members'
+        # scene graphs, so a faceton's own transform is only its local placement)
+        self.placement = coin.SoTransform()
+        hints = coin.SoShapeHints()
+        hints.vertexOrdering = coin.SoShapeHints.UNKNOWN_ORDERING
+        self.material = coin.SoMaterial()
+        self.lift = coin.SoTranslation()
+        self.disk_coords = coin.SoCoordinate3()
+        self.disk = coin.SoFaceSet()
         self.colour = coin.SoBaseColor()
         style = coin.SoDrawStyle()
         style.lineWidth = 3
@@ -121,13 +136,24 @@ class ViewProviderFaceton(_Base):
         for n in (ring_col, ring_style, self.ring_coords, self.ring):
             ring_sep.addChild(n)
         self.ring_switch.addChild(ring_sep)
-        for n in (self.colour, style, self.coords, self.arrow, self.ring_switch):
+        for n in (coin.SoResetTransform(), self.placement, hints, self.lift, self.material,
+                  self.disk_coords, self.disk, self.colour, style, self.coords, self.arrow,
+                  self.ring_switch):
             self.extra.addChild(n)
-        vobj.RootNode.addChild(self.extra)
+        vobj.addDisplayMode(self.extra, "Disk")
         self.refresh()
 
+    def getDisplayModes(self, vobj):
+        return ["Disk"]
+
+    def getDefaultDisplayMode(self):
+        return "Disk"
+
+    def setDisplayMode(self, mode):
+        return mode
+
     def updateData(self, obj, prop):
-        if prop in ("State", "Radius", "Shape"):
+        if prop in ("State", "Radius", "Shape", "Placement"):
             self.refresh()
 
     def onChanged(self, vobj, prop):
@@ -146,11 +172,22 @@ class ViewProviderFaceton(_Base):
         if tuple(vobj.LineColor[:3]) != line:
             vobj.LineColor = line
         r = float(getattr(obj, "Radius", 500.0)) or 500.0
+        import math
+        pl = obj.getGlobalPlacement()
+        self.placement.translation = tuple(pl.Base)
+        x, y, z, w = pl.Rotation.Q
+        self.placement.rotation.setValue(x, y, z, w)
+        self.material.diffuseColor = colour
+        self.material.emissiveColor = tuple(0.25 * c for c in colour)
+        self.lift.translation = (0.0, 0.0, max(2.0, 0.01 * r))
         self.colour.rgb = line
+        n = 48
+        circle = [[r * math.cos(2 * math.pi * k / n), r * math.sin(2 * math.pi * k / n), 0.0]
+                  for k in range(n)]
+        self.disk_coords.point.setValues(0, n, circle)
+        self.disk.numVertices.setValues(0, 1, [n])
         self.coords.point.setValues(0, 2, [[0, 0, 0], [0, 0, 0.6 * r]])
         self.arrow.numVertices.setValues(0, 1, [2])
-        import math
-        n = 48
         ring = [[1.08 * r * math.cos(2 * math.pi * k / n), 1.08 * r * math.sin(2 * math.pi * k / n),
                  0.0] for k in range(n + 1)]
         self.ring_coords.point.setValues(0, n + 1, ring)
@@ -169,10 +206,24 @@ class ViewProviderFacetonGroup(_Base):
 
     def __init__(self, vobj):
         super().__init__(vobj)
-        if not vobj.hasExtension("Gui::ViewProviderGeoFeatureGroupExtensionPython"):
-            vobj.addExtension("Gui::ViewProviderGeoFeatureGroupExtensionPython")
         vobj.ShapeColor = SHELL
         vobj.LineColor = (0.25, 0.22, 0.2)
+        if not is_model(vobj.Object):
+            # a group's shell is part of the model's: the model shows it, the group only
+            # its members (red disks) -- no second, coincident shell
+            if "Members" not in vobj.getEnumerationsOfProperty("DisplayMode"):
+                vobj.DisplayMode = vobj.listDisplayModes()
+            vobj.DisplayMode = "Members"
+
+    def getDisplayModes(self, vobj):
+        return [] if is_model(vobj.Object) else ["Members"]
+
+    def getDefaultDisplayMode(self):
+        obj = getattr(self, "Object", None)
+        return "Flat Lines" if obj is None or is_model(obj) else "Members"
+
+    def setDisplayMode(self, mode):
+        return mode
 
     def getIcon(self):
         obj = getattr(self, "Object", None)
@@ -215,18 +266,23 @@ class ViewProviderFacetonGroup(_Base):
         self.overlay.addChild(edges)
         self.overlay_switch = coin.SoSwitch()
         self.overlay_switch.addChild(self.overlay)
-        self.overlay_switch.whichChild = 0
+        self.overlay_switch.whichChild = 0 if is_model(vobj.Object) else -1
         vobj.RootNode.addChild(self.overlay_switch)
+        self.members_node = coin.SoSeparator()
+        vobj.addDisplayMode(self.members_node, "Members")
         self._saved_mode = None
         self.refresh()
         self.refresh_members()
 
     def refresh_members(self):
-        """Re-colour the member facetons (membership or kernel changed)."""
+        """Re-colour and re-place the members (membership, kernel or placement changed),
+        through nested groups."""
         for m in getattr(self.Object, "Group", []):
             vp = getattr(getattr(m, "ViewObject", None), "Proxy", None)
             if isinstance(vp, ViewProviderFaceton):
                 vp.refresh()
+            elif isinstance(vp, ViewProviderFacetonGroup) and hasattr(vp, "Object"):
+                vp.refresh_members()
 
     def claimChildren(self):
         obj = getattr(self, "Object", None)
@@ -235,7 +291,7 @@ class ViewProviderFacetonGroup(_Base):
     def updateData(self, obj, prop):
         if prop == "Shape":
             self.refresh()
-        elif prop in ("Group", "Kernel"):
+        elif prop in ("Group", "Kernel", "Placement"):
             self.refresh_members()
 
     def onChanged(self, vobj, prop):
@@ -303,4 +359,4 @@ class ViewProviderFacetonGroup(_Base):
         if self._saved_mode is not None:
             self.ViewObject.SwitchNode.whichChild = self._saved_mode
             self._saved_mode = None
-        self.overlay_switch.whichChild = 0
+        self.overlay_switch.whichChild = 0 if is_model(self.Object) else -1

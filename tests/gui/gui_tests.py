@@ -37,10 +37,13 @@ def process(seconds=0.05):
         time.sleep(0.005)
 
 
-def shot(name, w=1000, h=700, iso=True):
-    """Save the active 3D view to SHOTS/name.png and return the path."""
+def shot(name, w=1000, h=700, iso=True, direction=None):
+    """Save the active 3D view to SHOTS/name.png and return the path. ``direction``: the
+    view direction (camera -> scene), default isometric."""
     view = FreeCADGui.ActiveDocument.ActiveView
-    if iso:
+    if direction is not None:
+        view.setViewDirection(direction)
+    elif iso:
         view.viewIsometric()
     view.fitAll()
     process(0.1)
@@ -235,7 +238,7 @@ class TestModelCommands(GuiCase):
         self.assertEqual(f["west"].ViewObject.Proxy.ring_switch.whichChild.getValue(), 0)
         self.assertEqual(f["south"].ViewObject.Proxy.ring_switch.whichChild.getValue(), -1)
         self.assertEqual(self.colour(f["east"]), gray, "not a member")
-        shot("gui_group")
+        shot("gui_group", direction=(0.8, 1.0, -0.7))   # from the south-west: kernel and members
         self.select(f["south"])
         self.run_command("Faceton_SetKernel")
         self.assertIs(grp.Kernel, f["south"])

@@ -612,7 +612,7 @@ def _find_cuts(ctx: _Context, A: _Unit, B: _Unit) -> List[_Cut]:
     if not len(hit):
         return []
     c = np.einsum("ij,ij->i", na[hit], nb[hit])
-    det = 1.0 - c * c
+    det = ln[hit] ** 2  # = 1 - c^2, without the cancellation for nearly parallel planes
     x0 = (((da[hit] - db[hit] * c) / det)[:, None] * na[hit]
           + ((db[hit] - da[hit] * c) / det)[:, None] * nb[hit])
     return [_Cut(int(ia[k]), int(ib[k]), x0[j], u[k], t0[k], t1[k]) for j, k in enumerate(hit.tolist())]

@@ -1,6 +1,7 @@
 """Random trees (depth <= 4) of random facetons and presets: no crash, valid meshes."""
 
 import numpy as np
+import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
@@ -48,6 +49,7 @@ def trees(draw, prefix="g", depth=1):
     return Group(prefix.rstrip(".") or "g", tuple(kids), kernel)
 
 
+@pytest.mark.filterwarnings("error::RuntimeWarning")  # no NaN or division by zero inside
 @settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(trees())
 def test_random_trees_give_valid_meshes(tree):

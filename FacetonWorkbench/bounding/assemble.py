@@ -26,7 +26,7 @@ from itertools import chain
 import numpy as np
 
 from . import polygon as P
-from .mesh import Mesh
+from .mesh import Mesh, components, half_edges, propagate, signed_volumes
 from .spatial import clusters
 
 
@@ -213,64 +213,29 @@ def _insert_t_vertices(setup, verts, faces, flabels, owners_idx):
 def _orient(verts, faces, flabels):
     """Consistent winding per component, outward for closed ones (vectorised).
 
-    Each face gets (root, parity): the lowest-numbered face of its component and whether
-    its winding must be reversed relative to the root's. Both spread across manifold
-    edges by min-label propagation with pointer jumping; a closed component whose
-    signed volume comes out negative is reversed as a whole.
+    Each face gets a parity relative to the lowest-numbered face of its component: whether
+    its winding must be reversed to agree across every manifold edge (two half-edges of
+    two faces; a pair running the edge the same way needs one of them reversed). A closed
+    component whose signed volume then comes out negative is reversed as a whole.
     """
     nf = len(faces)
     if nf == 0:
         return
-    sizes = np.fromiter((len(f) for f in faces), dtype=np.int64, count=nf)
-    he_face = np.repeat(np.arange(nf), sizes)
-    a = np.fromiter(chain.from_iterable(faces), dtype=np.int64, count=int(sizes.sum()))
-    starts = np.cumsum(sizes) - sizes
-    local = np.arange(len(a)) - np.repeat(starts, sizes)
-    b = a[np.where(local + 1 < np.repeat(sizes, sizes), np.arange(len(a)) + 1,
-                   np.repeat(starts, sizes))]
-    nv = int(max(a.max(), b.max())) + 1
-    key = np.minimum(a, b) * nv + np.maximum(a, b)
-    fwd = a < b
-    order = np.argsort(key, kind="stable")
-    skey = key[order]
-    first = np.r_[True, skey[1:] != skey[:-1]]
-    group = np.cumsum(first) - 1
-    gsize = np.bincount(group)[group]
-    # manifold edges: exactly two half-edges, of two different faces
-    two = np.nonzero(first & (gsize == 2))[0]
-    f1, f2 = he_face[order[two]], he_face[order[two + 1]]
+    he = half_edges(faces)
+    order = np.argsort(he.group, kind="stable")
+    g = he.group[order]
+    pair = (g[1:] == g[:-1]) & (he.size[order[:-1]] == 2)
+    h1, h2 = order[:-1][pair], order[1:][pair]
+    f1, f2 = he.face[h1], he.face[h2]
     ok = f1 != f2
-    c = (fwd[order[two]] == fwd[order[two + 1]])[ok].astype(np.int64)  # same way: flip one
-    f1, f2 = f1[ok], f2[ok]
-    bad_faces = he_face[order[gsize != 2]]
-    src = np.concatenate([f1, f2])
-    dst = np.concatenate([f2, f1])
-    cc = np.concatenate([c, c])
-    label = np.arange(nf)
-    parity = np.zeros(nf, dtype=np.int64)
-    for _ in range(4 * nf + 4):
-        val = label * 2 + parity
-        cand = val.copy()
-        np.minimum.at(cand, dst, label[src] * 2 + (parity[src] ^ cc))
-        lab2, par2 = cand // 2, cand % 2
-        # pointer jumping: orientation relative to the root of the root
-        lab3, par3 = lab2[lab2], par2 ^ par2[lab2]
-        if np.array_equal(lab3, label) and np.array_equal(par3, parity):
-            break
-        label, parity = lab3, par3
-    comps, comp = np.unique(label, return_inverse=True)
-    closed = np.ones(len(comps), dtype=bool)
-    closed[comp[bad_faces]] = False
-    # signed volume per component (fan triangles about each face's first vertex)
-    tri_face = np.repeat(np.arange(nf), sizes - 2)
-    t0 = a[np.repeat(starts, sizes - 2)]
-    tri_local = np.arange(int((sizes - 2).sum())) - np.repeat(np.cumsum(sizes - 2) - (sizes - 2), sizes - 2)
-    t1 = a[np.repeat(starts, sizes - 2) + tri_local + 1]
-    t2 = a[np.repeat(starts, sizes - 2) + tri_local + 2]
-    vol = np.einsum("ij,ij->i", verts[t0], np.cross(verts[t1], verts[t2]))
-    sign = np.where(parity[tri_face] == 1, -1.0, 1.0)
-    per_comp = np.bincount(comp[tri_face], weights=vol * sign, minlength=len(comps))
-    flip = (parity == 1) ^ (closed & (per_comp < 0))[comp]
+    h1, h2, f1, f2 = h1[ok], h2[ok], f1[ok], f2[ok]
+    same_way = ((he.a[h1] < he.b[h1]) == (he.a[h2] < he.b[h2])).astype(np.int64)
+    _, parity = propagate(nf, np.concatenate([f1, f2]), np.concatenate([f2, f1]),
+                          np.concatenate([same_way, same_way]))
+    comp, closed = components(he, nf)
+    flipped = parity == 1
+    vol = signed_volumes(verts, he, comp, len(closed), flipped)
+    flip = flipped ^ (closed & (vol < 0))[comp]
     for fi in np.nonzero(flip)[0].tolist():
         faces[fi] = faces[fi][::-1]
         labs = flabels[fi][::-1]

@@ -23,6 +23,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 from functools import cached_property
+from itertools import chain
 from typing import Dict, List, Sequence, Tuple
 
 import numpy as np
@@ -88,48 +89,22 @@ class Mesh:
 
     @cached_property
     def shells(self) -> List[Shell]:
-        """Connected components through shared edges, each with closedness and volume."""
-        parent = list(range(len(self.faces)))
+        """Connected components through shared edges, each with closedness and volume.
 
-        def find(i):
-            while parent[i] != i:
-                parent[i] = parent[parent[i]]
-                i = parent[i]
-            return i
-
-        for fs in self.edges.values():
-            r = find(fs[0])
-            for other in fs[1:]:
-                q = find(other)
-                if q != r:
-                    parent[q] = r
-        groups: Dict[int, List[int]] = {}
-        for fi in range(len(self.faces)):
-            groups.setdefault(find(fi), []).append(fi)
-        out = []
-        for members in sorted(groups.values()):
-            closed = all(len(self.edges[e]) == 2 for e in self._edges_of(members))
-            vol = self._volume(members) if closed else None
-            out.append(Shell(tuple(members), closed, vol))
-        return out
-
-    def _edges_of(self, members: Sequence[int]):
-        for fi in members:
-            f = self.faces[fi]
-            n = len(f)
-            for k in range(n):
-                a, b = f[k], f[(k + 1) % n]
-                yield (a, b) if a < b else (b, a)
-
-    def _volume(self, members: Sequence[int]) -> float:
-        v = self.vertices
-        total = 0.0
-        for fi in members:
-            f = self.faces[fi]
-            p0 = v[f[0]]
-            for k in range(1, len(f) - 1):
-                total += float(np.dot(p0, np.cross(v[f[k]], v[f[k + 1]])))
-        return total / 6.0
+        Ordered by their lowest face index, faces ascending; ``volume`` is the signed
+        volume (positive when wound outwards) of a closed shell, None for an open one.
+        """
+        nf = len(self.faces)
+        if nf == 0:
+            return []
+        he = half_edges(self.faces)
+        comp, closed = components(he, nf)
+        vol = signed_volumes(self.vertices, he, comp, len(closed))
+        members: List[List[int]] = [[] for _ in closed]
+        for fi, c in enumerate(comp.tolist()):
+            members[c].append(fi)
+        return [Shell(tuple(m), bool(cl), float(v) if cl else None)
+                for m, cl, v in zip(members, closed, vol)]
 
     # -- per-face geometry ----------------------------------------------------------------
     def face_normal(self, fi: int) -> np.ndarray:
@@ -169,3 +144,91 @@ class Mesh:
             "shells": [{"closed": s.closed, "faces": len(s.faces), "volume": s.volume}
                        for s in shells],
         }
+
+
+# -- vectorised topology, shared with the kernel's assembly ---------------------------------
+@dataclass(frozen=True)
+class HalfEdges:
+    """Every edge k of every face, as arrays: ``face``, ``a`` -> ``b`` (vertex ids), with
+    ``group`` numbering the undirected edges and ``size`` the half-edges sharing each."""
+
+    face: np.ndarray
+    a: np.ndarray
+    b: np.ndarray
+    sizes: np.ndarray   # vertices per face
+    starts: np.ndarray  # index of each face's first half-edge
+    group: np.ndarray   # undirected edge id per half-edge
+    size: np.ndarray    # half-edges on that undirected edge, per half-edge
+
+
+def half_edges(faces) -> HalfEdges:
+    nf = len(faces)
+    sizes = np.fromiter((len(f) for f in faces), dtype=np.int64, count=nf)
+    starts = np.cumsum(sizes) - sizes
+    face = np.repeat(np.arange(nf), sizes)
+    a = np.fromiter(chain.from_iterable(faces), dtype=np.int64, count=int(sizes.sum()))
+    nxt = np.arange(len(a)) + 1
+    nxt[starts + sizes - 1] = starts
+    b = a[nxt]
+    nv = int(max(a.max(), b.max())) + 1 if len(a) else 1
+    key = np.minimum(a, b) * nv + np.maximum(a, b)
+    _, group, counts = np.unique(key, return_inverse=True, return_counts=True)
+    return HalfEdges(face, a, b, sizes, starts, group, counts[group])
+
+
+def propagate(n: int, src: np.ndarray, dst: np.ndarray, flip: np.ndarray | None = None):
+    """Connected components of a graph on ``n`` nodes given as directed links src -> dst
+    (pass both directions), by min-label propagation with pointer jumping.
+
+    With ``flip`` (0/1 per link) each node also gets a parity relative to its root, the
+    lowest node of its component: parity[dst] = parity[src] ^ flip along every link
+    (where the links disagree, as on a non-orientable surface, one of them wins).
+    Returns (root per node, parity per node).
+    """
+    label = np.arange(n)
+    parity = np.zeros(n, dtype=np.int64)
+    f = np.zeros(len(src), dtype=np.int64) if flip is None else flip
+    for _ in range(4 * n + 4):
+        cand = label * 2 + parity
+        np.minimum.at(cand, dst, label[src] * 2 + (parity[src] ^ f))
+        lab, par = cand // 2, cand % 2
+        lab, par = lab[lab], par ^ par[lab]  # jump: the root's root
+        if np.array_equal(lab, label) and np.array_equal(par, parity):
+            break
+        label, parity = lab, par
+    return label, parity
+
+
+def components(he: HalfEdges, nf: int):
+    """(component index per face, closed flag per component) from a half-edge table.
+
+    Components are numbered by their lowest face; one is closed when every edge of it is
+    shared by exactly two half-edges of two different faces.
+    """
+    order = np.argsort(he.group, kind="stable")
+    g = he.group[order]
+    same = g[1:] == g[:-1]
+    f1, f2 = he.face[order[:-1]][same], he.face[order[1:]][same]
+    root, _ = propagate(nf, np.concatenate([f1, f2]), np.concatenate([f2, f1]))
+    roots, comp = np.unique(root, return_inverse=True)
+    closed = np.ones(len(roots), dtype=bool)
+    closed[comp[he.face[he.size != 2]]] = False
+    closed[comp[f1[f1 == f2]]] = False  # an edge used twice by one face
+    return comp, closed
+
+
+def signed_volumes(vertices: np.ndarray, he: HalfEdges, comp: np.ndarray, ncomp: int,
+                   flip: np.ndarray | None = None) -> np.ndarray:
+    """Signed volume per component (fan triangles about each face's first vertex);
+    ``flip`` (bool per face) reverses the faces so marked."""
+    sizes = he.sizes
+    ntri = np.maximum(sizes - 2, 0)
+    tri_face = np.repeat(np.arange(len(sizes)), ntri)
+    first = np.repeat(he.starts, ntri)
+    k = np.arange(int(ntri.sum())) - np.repeat(np.cumsum(ntri) - ntri, ntri)
+    v = np.asarray(vertices, dtype=float)
+    p0, p1, p2 = v[he.a[first]], v[he.a[first + k + 1]], v[he.a[first + k + 2]]
+    vol = np.einsum("ij,ij->i", p0, np.cross(p1, p2)) / 6.0
+    if flip is not None:
+        vol = np.where(flip[tri_face], -vol, vol)
+    return np.bincount(comp[tri_face], weights=vol, minlength=ncomp)

@@ -220,10 +220,8 @@ def make_report(scene_path, facetons, mesh, labels, timings, files, solids, ifc_
         entry = per.setdefault(name, {"area": 0.0, "faces": 0})
         entry["area"] += mesh.face_area(fi)
         entry["faces"] += 1
-    from .shapes import shell_components
-
     shells = [{"closed": s.closed, "faces": len(s.faces), "volume": s.volume}
-              for s in shell_components(mesh)]
+              for s in mesh.shells]
     return {
         "scene": os.path.basename(scene_path),
         "units": "mm",

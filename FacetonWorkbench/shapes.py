@@ -100,66 +100,8 @@ def _plane_axes(n):
     return x, y
 
 
-def shell_components(mesh) -> list:
-    """``mesh.shells``, vectorised: connected shells with closedness and volume.
-
-    Same result and order as :attr:`Mesh.shells` (components sorted by their face lists,
-    faces ascending; volume signed, positive for outward winding, None when open), but
-    computed with numpy/scipy in a fraction of the time, since a recompute needs it for
-    every group and the model. Cached on the mesh object.
-    """
-    cached = getattr(mesh, "_faceton_shells", None)
-    if cached is not None:
-        return cached
-    from scipy.sparse import coo_matrix
-    from scipy.sparse.csgraph import connected_components
-    from .bounding import Shell
-
-    faces = mesh.faces
-    nf = len(faces)
-    if nf == 0:
-        mesh._faceton_shells = []
-        return []
-    sizes = np.fromiter((len(f) for f in faces), dtype=np.int64, count=nf)
-    flat = np.fromiter((v for f in faces for v in f), dtype=np.int64, count=int(sizes.sum()))
-    starts = np.concatenate([[0], np.cumsum(sizes)[:-1]])
-    nxt = np.arange(len(flat)) + 1
-    last = starts + sizes - 1
-    nxt[last] = starts
-    a, b = flat, flat[nxt]
-    face_of = np.repeat(np.arange(nf), sizes)
-    nv = int(flat.max()) + 1
-    keys = np.minimum(a, b) * nv + np.maximum(a, b)
-    uniq, edge_id, counts = np.unique(keys, return_inverse=True, return_counts=True)
-    ne = len(uniq)
-    graph = coo_matrix((np.ones(len(flat)), (face_of, nf + edge_id)), shape=(nf + ne, nf + ne))
-    _, label = connected_components(graph, directed=False)
-    flab = label[:nf]
-    edge_ok = counts == 2
-    closed_by_label = np.ones(label.max() + 1, dtype=bool)
-    np.logical_and.at(closed_by_label, flab[face_of], edge_ok[edge_id])
-    # signed volume: fan triangles (v0, vk, vk+1) of every face
-    v = np.asarray(mesh.vertices, dtype=float)
-    k = np.arange(len(flat)) - starts[face_of]
-    tri = (k >= 1) & (k <= sizes[face_of] - 2)
-    p0 = v[flat[starts[face_of[tri]]]]
-    p1, p2 = v[flat[tri]], v[b[tri]]
-    vol = np.einsum("ij,ij->i", p0, np.cross(p1, p2)) / 6.0
-    vol_by_label = np.bincount(flab[face_of[tri]], weights=vol, minlength=label.max() + 1)
-    groups = {}
-    for fi, lab in enumerate(flab.tolist()):
-        groups.setdefault(lab, []).append(fi)
-    out = []
-    for members in sorted(groups.values()):
-        lab = int(flab[members[0]])
-        closed = bool(closed_by_label[lab])
-        out.append(Shell(tuple(members), closed, float(vol_by_label[lab]) if closed else None))
-    mesh._faceton_shells = out
-    return out
-
-
 def _shell_order(mesh) -> List[List[int]]:
-    return [list(s.faces) for s in shell_components(mesh)]
+    return [list(s.faces) for s in mesh.shells]
 
 
 def _vertex_tolerances(vertices, faces, normals, centroids) -> List[float]:
@@ -321,7 +263,7 @@ def mesh_to_solids(mesh) -> List["Part.Solid"]:
     Raises :class:`OpenShellError` (before building anything) when any shell is open, naming the
     facetons whose faces carry open edges, so that a caller never gets a partial result.
     """
-    shells = shell_components(mesh)
+    shells = mesh.shells
     if not shells:
         raise OpenShellError([], 0)
     if not all(s.closed for s in shells):

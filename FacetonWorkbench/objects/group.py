@@ -246,7 +246,7 @@ class FacetonGroup:
         obj.FaceFacetons = built.owners
         obj.OpenEdges = int(len(mesh.open_edges))
         obj.BoxFaces = int(len(mesh.box_faces))
-        shells = shapes.shell_components(mesh)
+        shells = mesh.shells
         obj.Closed = bool(shells) and all(s.closed for s in shells)
         obj.Volume = float(sum(s.volume for s in shells if s.closed))
 

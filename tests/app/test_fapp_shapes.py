@@ -124,8 +124,10 @@ class TestShapes(unittest.TestCase):
         self.assertRaises(shapes.OpenShellError, shapes.mesh_to_solids, Mesh(np.zeros((0, 3)), [], []))
 
 
-class TestShellComponents(unittest.TestCase):
-    def test_matches_mesh_shells(self):
+class TestMeshShells(unittest.TestCase):
+    """``Mesh.shells`` (vectorised in the kernel) agrees with the shells OCC builds."""
+
+    def test_mesh_shells_match_part_shells(self):
         v1, f1 = prism(7)
         v2, f2 = prism(4, dx=5000.0, base=len(v1))
         meshes = [
@@ -136,14 +138,16 @@ class TestShellComponents(unittest.TestCase):
         for name in ("box_house.json", "l_house.json", "figure2_house_pillar.json"):
             scene = load_scene(os.path.join(fapp_util.EXAMPLES, name))
             meshes.append(bound(scene.tree(), ground=scene.ground))
-        self.assertEqual(len(meshes[-1].shells), 2)  # the figure-2 house and its pillar
+        for shell, n in zip(meshes[0].shells, (7, 4)):
+            self.assertAlmostEqual(abs(shell.volume), prism_volume(n), delta=1e-9 * prism_volume(n))
         for mesh in meshes:
-            fast = shapes.shell_components(mesh)
-            slow = mesh.shells
-            self.assertEqual([s.faces for s in fast], [s.faces for s in slow])
-            self.assertEqual([s.closed for s in fast], [s.closed for s in slow])
-            for a, b in zip(fast, slow):
-                if b.volume is None:
-                    self.assertIsNone(a.volume)
+            built = shapes.mesh_to_shape(mesh).shape
+            self.assertEqual(len(built.Shells), len(mesh.shells))
+            for part_shell, shell in zip(built.Shells, mesh.shells):
+                self.assertEqual(len(part_shell.Faces), len(shell.faces))
+                self.assertEqual(part_shell.isClosed(), shell.closed)
+                if shell.closed:
+                    solid = Part.Solid(part_shell)
+                    self.assertAlmostEqual(solid.Volume, shell.volume, delta=1e-6 * shell.volume)
                 else:
-                    self.assertAlmostEqual(a.volume, b.volume, delta=1e-9 * abs(b.volume))
+                    self.assertIsNone(shell.volume)

@@ -11,7 +11,7 @@ setup:
 	@bash scripts/setup.sh
 
 run:
-	@bash scripts/run.sh examples/figure2_house.json --out $(OUT)
+	@bash scripts/run.sh examples/figure2_house_pillar.json --out $(OUT)
 
 test:
 	@bash scripts/test.sh

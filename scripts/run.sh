@@ -6,6 +6,6 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup.sh
 if [ $# -eq 0 ]; then
-  set -- examples/figure2_house.json --out out
+  set -- examples/figure2_house_pillar.json --out out
 fi
 exec bin/faceton build "$@"

@@ -17,7 +17,7 @@ import FreeCAD
 import FreeCADGui
 from PySide import QtGui
 
-from ..objects.common import is_faceton, is_group, is_model, parent_of, root_model
+from ..objects.common import is_faceton, is_group, is_model, parent_of
 from . import presets
 from .common import (QT_TRANSLATE_NOOP, error, icon, message, pref, set_pref, translate)
 
@@ -389,7 +389,6 @@ class ExportIFC(_Command):
         return current_model() is not None
 
     def Activated(self, path=None):
-        from .. import bim
         _settle()
         model = current_model()
         path = path or _file_dialog(True, translate("Facetons", "Export IFC"), FILE_FILTER_IFC,

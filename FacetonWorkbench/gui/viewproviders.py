@@ -17,8 +17,8 @@ does ``__getstate__`` (0.20); everything is rebuilt in ``attach``.
 
 from __future__ import annotations
 
-import FreeCAD
-import FreeCADGui
+import math
+
 from pivy import coin
 
 from ..objects.common import is_faceton, is_group, is_model, parent_of, role
@@ -153,8 +153,20 @@ class ViewProviderFaceton(_Base):
         return mode
 
     def updateData(self, obj, prop):
-        if prop in ("State", "Radius", "Shape", "Placement"):
+        if prop == "Placement":
+            self.place()             # the hot path while dragging: only the transform
+        elif prop in ("State", "Radius", "Shape"):
             self.refresh()
+
+    def place(self):
+        """Put the disk at the faceton's document placement."""
+        obj = getattr(self, "Object", None)
+        if obj is None or not hasattr(self, "placement"):
+            return
+        pl = obj.getGlobalPlacement()
+        self.placement.translation = tuple(pl.Base)
+        x, y, z, w = pl.Rotation.Q
+        self.placement.rotation.setValue(x, y, z, w)
 
     def onChanged(self, vobj, prop):
         pass
@@ -172,15 +184,15 @@ class ViewProviderFaceton(_Base):
         if tuple(vobj.LineColor[:3]) != line:
             vobj.LineColor = line
         r = float(getattr(obj, "Radius", 500.0)) or 500.0
-        import math
-        pl = obj.getGlobalPlacement()
-        self.placement.translation = tuple(pl.Base)
-        x, y, z, w = pl.Rotation.Q
-        self.placement.rotation.setValue(x, y, z, w)
+        self.place()
         self.material.diffuseColor = colour
         self.material.emissiveColor = tuple(0.25 * c for c in colour)
-        self.lift.translation = (0.0, 0.0, max(2.0, 0.01 * r))
         self.colour.rgb = line
+        self.ring_switch.whichChild = 0 if kernel else -1
+        if getattr(self, "_built_radius", None) == r:
+            return
+        self._built_radius = r
+        self.lift.translation = (0.0, 0.0, max(2.0, 0.01 * r))
         n = 48
         circle = [[r * math.cos(2 * math.pi * k / n), r * math.sin(2 * math.pi * k / n), 0.0]
                   for k in range(n)]
@@ -192,7 +204,6 @@ class ViewProviderFaceton(_Base):
                  0.0] for k in range(n + 1)]
         self.ring_coords.point.setValues(0, n + 1, ring)
         self.ring.numVertices.setValues(0, 1, [n + 1])
-        self.ring_switch.whichChild = 0 if kernel else -1
 
     def getIcon(self):
         obj = getattr(self, "Object", None)

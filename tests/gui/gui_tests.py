@@ -6,7 +6,6 @@ a serial port that does not exist), screenshots come from the 3D view.
 """
 
 import json
-import math
 import os
 import tempfile
 import time
@@ -41,6 +40,7 @@ def shot(name, w=1000, h=700, iso=True, direction=None):
     """Save the active 3D view to SHOTS/name.png and return the path. ``direction``: the
     view direction (camera -> scene), default isometric."""
     view = FreeCADGui.ActiveDocument.ActiveView
+    FreeCADGui.Selection.clearSelection()        # no selection highlight in the pictures
     if direction is not None:
         view.setViewDirection(direction)
     elif iso:

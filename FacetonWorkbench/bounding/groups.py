@@ -318,11 +318,7 @@ class _Context:
 
     def leaf_setup(self, facetons):
         """A kernel Setup for a subset, with the tree's region and tolerances."""
-        sub = K.Setup(facetons, self.ground, 1.0)
-        s = self.setup
-        sub.box_lo, sub.box_hi = s.box_lo.copy(), s.box_hi.copy()
-        sub.scale, sub.eps, sub.merge, sub.quantum = s.scale, s.eps, s.merge, s.quantum
-        return sub
+        return K.Setup(facetons, self.ground, None, region=self.setup)
 
 
 def _plain_in_region(ctx: _Context, facetons: List[Faceton]) -> Mesh:

@@ -72,7 +72,10 @@ DEFAULT_MARGIN = 1000.0  # mm, used when the points span nothing
 class Setup:
     """Per-scene arrays and tolerances shared by the steps of one bounding run."""
 
-    def __init__(self, facetons: Sequence[Faceton], ground: float, margin: float | None):
+    def __init__(self, facetons: Sequence[Faceton], ground: float, margin: float | None,
+                 region: "Setup | None" = None):
+        """``region``: take the scene box and tolerances of another Setup (a subset of a
+        larger scene, e.g. one group of a tree, is bounded in the whole scene's region)."""
         self.facetons = list(facetons)
         n = len(self.facetons)
         self.n = n
@@ -81,6 +84,12 @@ class Setup:
         self.N = np.array([f.normal for f in self.facetons], dtype=float).reshape(n, 3)
         self.D = np.einsum("ij,ij->i", self.P, self.N)
         self.ground = float(ground)
+        if region is not None:
+            self.box_lo, self.box_hi = region.box_lo.copy(), region.box_hi.copy()
+            self.scale, self.eps, self.merge = region.scale, region.eps, region.merge
+            self.quantum = region.quantum
+            self.rank = self._geometric_rank()
+            return
         lo = self.P.min(axis=0)
         hi = self.P.max(axis=0)
         diag = float(np.linalg.norm(hi - lo))

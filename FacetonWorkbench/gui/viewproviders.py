@@ -25,7 +25,7 @@ from ..objects.common import is_faceton, is_group, is_model, parent_of, role
 from .common import icon
 
 YELLOW = (1.0, 0.83, 0.10)
-GRAY = (0.62, 0.62, 0.64)
+GRAY = (0.42, 0.43, 0.47)
 RED = (0.86, 0.16, 0.14)
 KERNEL_RING = (0.35, 0.0, 0.0)
 SHELL = (0.93, 0.90, 0.84)
@@ -187,7 +187,8 @@ class ViewProviderFaceton(_Base):
         self.place()
         self.material.diffuseColor = colour
         self.material.emissiveColor = tuple(0.25 * c for c in colour)
-        self.colour.rgb = line
+        lum = 0.3 * colour[0] + 0.59 * colour[1] + 0.11 * colour[2]
+        self.colour.rgb = line if lum > 0.6 else (0.95, 0.95, 0.95)   # the normal arrow
         self.ring_switch.whichChild = 0 if kernel else -1
         if getattr(self, "_built_radius", None) == r:
             return
@@ -219,6 +220,9 @@ class ViewProviderFacetonGroup(_Base):
         super().__init__(vobj)
         vobj.ShapeColor = SHELL
         vobj.LineColor = (0.25, 0.22, 0.2)
+        mat = vobj.ShapeMaterial           # a light, slightly self-lit shell: disks read on it
+        mat.EmissiveColor = tuple(0.3 * c for c in SHELL)
+        vobj.ShapeMaterial = mat
         if not is_model(vobj.Object):
             # a group's shell is part of the model's: the model shows it, the group only
             # its members (red disks) -- no second, coincident shell

@@ -152,6 +152,10 @@ class GuiCase(unittest.TestCase):
         FreeCADGui.runCommand(name)
         process(0.05)
 
+    def gray(self):
+        from FacetonWorkbench.gui.viewproviders import GRAY
+        return tuple(round(c, 2) for c in GRAY)
+
     def colour(self, obj):
         return tuple(round(c, 2) for c in obj.ViewObject.ShapeColor[:3])
 
@@ -203,7 +207,7 @@ class TestModelCommands(GuiCase):
         n = fs[0].Placement.Rotation.multVec(FreeCAD.Vector(0, 0, 1))
         d = FreeCAD.Vector(view.getViewDirection())
         self.assertAlmostEqual(n.dot(d), -1.0, places=6, msg="the new faceton faces the viewer")
-        self.assertEqual(self.colour(fs[0]), (0.62, 0.62, 0.64))
+        self.assertEqual(self.colour(fs[0]), self.gray())
         self.assertEqual(len(self.doc.UndoNames), 2, self.doc.UndoNames)
 
     def test_open_box_shows_open_edges_and_box_faces_then_closes(self):
@@ -214,7 +218,7 @@ class TestModelCommands(GuiCase):
         self.assertEqual(vp.edge_lines.coordIndex.getNum(), 3 * len(mesh.open_edges))
         self.assertGreater(vp.box_faces.coordIndex.getNum(), 0)
         for o in f.values():
-            self.assertEqual(self.colour(o), (0.62, 0.62, 0.64), o.Label)
+            self.assertEqual(self.colour(o), self.gray(), o.Label)
         shot("gui_open_box")
         from FacetonWorkbench import make
         make.make_faceton(ROOF[1], ROOF[2], parent=model, label="roof")
@@ -488,6 +492,14 @@ class TestPresets(GuiCase):
             counts[kind] = len(grp.Group)
         self.assertEqual(counts["dual"], 2)
         self.assertEqual(counts["quad_pillar"], 4)
+        # the user moves them apart, next to the box (the view shows the groups in place)
+        spots = {"dual": (-3000, 0, 0), "triple_beam": (-3000, 4000, 0),
+                 "triple_corner": (6000, 0, 0), "quad_pillar": (6000, 4000, 0),
+                 "cylinder": (2000, 6000, 0)}
+        for o in model.Group:
+            if getattr(o, "Preset", "") in spots:
+                o.Placement = FreeCAD.Placement(FreeCAD.Vector(*spots[o.Preset]),
+                                                FreeCAD.Rotation())
         self.doc.recompute()
         shot("gui_presets")
         # Cancel on an add removes the new group again

@@ -123,6 +123,7 @@ class DeviceController(QtCore.QObject):
         self._last_status = 0.0
         self.status_text = translate("Facetons", "Device: not connected")
         self.frames = []          # (kernel_ms, upload_ms) of recent preview frames
+        self.doc_name = None
         self.finished = False
 
     # --- connection -----------------------------------------------------------------------
@@ -157,6 +158,7 @@ class DeviceController(QtCore.QObject):
             error(f"Facetons: {e}")
             return False
         self.url, self.binding = url, b
+        self.doc_name = model.Document.Name
         self.stream = PoseStream(src, rate_hz=max(1, pref("RateHz")))
         self.finished = False
         self.stream.start()
@@ -176,6 +178,8 @@ class DeviceController(QtCore.QObject):
         if stream is not None:
             ok = stream.stop(timeout=2.0)
         b, self.binding = self.binding, None
+        if b is not None and not self.document_alive():
+            b = None                 # closed under us: nothing left to commit
         if b is not None:
             try:
                 b.close()
@@ -225,10 +229,19 @@ class DeviceController(QtCore.QObject):
         return self.recorder is not None
 
     # --- the pump (Qt main thread) ---------------------------------------------------------
+    def document_alive(self) -> bool:
+        return getattr(self, "doc_name", None) in FreeCAD.listDocuments()
+
     def pump(self):
         """Apply what the stream delivered since the last tick, then preview once."""
         stream, b = self.stream, self.binding
         if stream is None or b is None:
+            return
+        if not self.document_alive():
+            message(translate("Facetons", "Facetons: the document was closed; the device "
+                              "is disconnected"))
+            self.preview = None      # its view is gone with the document
+            self.disconnect_device()
             return
         try:
             pose = stream.poll()
@@ -299,10 +312,10 @@ class DeviceController(QtCore.QObject):
         if p is not None:
             p.remove()
             b = self.binding
-            model = b.model if b is not None else None
-            vp = getattr(getattr(model, "ViewObject", None), "Proxy", None)
-            if hasattr(vp, "show_shell"):
-                vp.show_shell()
+            if b is not None and self.document_alive():
+                vp = getattr(getattr(b.model, "ViewObject", None), "Proxy", None)
+                if hasattr(vp, "show_shell"):
+                    vp.show_shell()
         self._dirty = False
 
     def _on_state(self, b, old, new):

@@ -520,3 +520,88 @@ class TestPresets(GuiCase):
         task_button(QtGui.QDialogButtonBox.Cancel).click()
         process()
         self.assertAlmostEqual(pillar.Scale.z, 300.0)
+
+
+class TestMoreCommands(GuiCase):
+    def tearDown(self):
+        from FacetonWorkbench.gui.device import controller
+        controller().disconnect_device()
+        super().tearDown()
+
+    def anchor_session(self, n=1, loop=False):
+        path = os.path.join(self.tmp, "anchor.jsonl")
+        recs = [{"t": 0.01 * i, "p": [10.0 * i, 0, 0], "q": [1, 0, 0, 0]} for i in range(n)]
+        write_session(path, recs)
+        return path
+
+    def test_place_command_places_the_active_disk(self):
+        from FacetonWorkbench.gui.device import controller
+        model, f = self.box()
+        ctl = controller()
+        self.assertTrue(ctl.connect_device("replay:" + self.anchor_session(), model=model))
+        self.assertTrue(ctl.drain(10.0))
+        active = ctl.binding.target
+        self.assertEqual(active.State, "Active")
+        n = len(model.Group)
+        self.run_command("Faceton_Place")
+        self.assertEqual(active.State, "Placed")
+        self.assertIn(active, model.Group)
+        self.assertEqual(len(model.Group), n + 1)
+        self.assertIsNot(ctl.binding.target, active)
+        self.assertEqual(ctl.binding.target.State, "Active")
+
+    def test_record_session_while_replaying(self):
+        from FacetonWorkbench.devices import load_session
+        from FacetonWorkbench.gui.device import controller
+        model, f = self.box()
+        src = os.path.join(self.tmp, "source.jsonl")
+        write_session(src, [{"t": 0.5 + 0.01 * i, "p": [i, 0, 0], "q": [1, 0, 0, 0]}
+                            for i in range(40)])
+        ctl = controller()
+        self.assertTrue(ctl.connect_device("replay:" + src, model=model))
+        out = os.path.join(self.tmp, "recorded.jsonl")
+        answer_file_dialog(out)
+        self.run_command("Faceton_RecordSession")        # starts recording
+        self.assertTrue(ctl.recording)
+        self.assertTrue(ctl.drain(10.0))
+        self.run_command("Faceton_RecordSession")        # stops it
+        self.assertFalse(ctl.recording)
+        header, records = load_session(out)
+        self.assertGreaterEqual(len([r for r in records if r[0] == "pose"]), 30)
+
+    def test_preferences_command_shows_the_page(self):
+        seen = {}
+
+        def close_prefs():
+            dlg = QtGui.QApplication.activeModalWidget()
+            if dlg is None:
+                QtCore.QTimer.singleShot(100, close_prefs)
+                return
+            seen["title"] = dlg.windowTitle()
+            seen["page"] = bool([w for w in dlg.findChildren(QtGui.QWidget)
+                                 if w.objectName() == "FacetonPreferences"])
+            seen["source"] = bool([w for w in dlg.findChildren(QtGui.QComboBox)
+                                   if w.objectName() == "comboSource"])
+            dlg.reject()
+
+        QtCore.QTimer.singleShot(300, close_prefs)
+        self.run_command("Faceton_Preferences")
+        self.assertTrue(seen.get("page"), seen)
+        self.assertTrue(seen.get("source"), seen)
+
+    def test_closing_the_document_while_driving_disconnects_cleanly(self):
+        import threading
+        from FacetonWorkbench.gui.device import controller
+        model, f = self.box()
+        ctl = controller()
+        path = self.anchor_session(n=50)
+        self.assertTrue(ctl.connect_device("replay:" + path + "?loop=1", model=model))
+        process(0.3)
+        other = FreeCAD.newDocument("Other")       # tearDown closes self.doc; keep a doc
+        FreeCAD.closeDocument(self.doc.Name)
+        self.doc = other
+        process(0.5)                                # the pump notices and lets go
+        self.assertFalse(ctl.connected)
+        alive = [t.name for t in threading.enumerate()
+                 if t.name.startswith("faceton-") and t.is_alive()]
+        self.assertEqual(alive, [])

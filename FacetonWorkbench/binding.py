@@ -289,7 +289,7 @@ class Binding:
             if self._clutch is not None:
                 self._clutch.update(pose)     # keep the clutch's idea of the device current
             return False
-        if self.target.Document is None or self.doc.getObject(self.target.Name) is None:
+        if not self._alive(self.target):
             # the object was deleted under us (undo, user): stop quietly
             self._end_gesture()
             self._set_state(IDLE)
@@ -391,7 +391,19 @@ class Binding:
         elif self.state == PAUSED and self.target is not None:
             self._follow(self.target)
 
+    def end_gesture(self):
+        """Commit the gesture in progress now (shells rebuilt), e.g. before another
+        command edits the document; driving goes on with a new gesture."""
+        self._end_gesture()
+
     # --- internals -----------------------------------------------------------------------
+
+    def _alive(self, obj) -> bool:
+        """False once ``obj`` was deleted (by undo or by the user) or its document closed."""
+        try:
+            return obj.Document is not None and self.doc.getObject(obj.Name) is not None
+        except (ReferenceError, RuntimeError):
+            return False
 
     def _pointer(self) -> Vec:
         """Where the device points in the model: the active disk, else the device pose."""

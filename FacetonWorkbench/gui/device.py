@@ -195,7 +195,7 @@ class DeviceController(QtCore.QObject):
     def settle(self):
         """End a running gesture (commit it) before another command edits the document."""
         if self.binding is not None and self.binding.gesture is not None:
-            self.binding._end_gesture()
+            self.binding.end_gesture()
             self._drop_preview()
 
     # --- recording ------------------------------------------------------------------------

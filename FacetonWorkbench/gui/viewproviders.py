@@ -288,6 +288,20 @@ class ViewProviderFacetonGroup(_Base):
         self._saved_mode = None
         self.refresh()
         self.refresh_members()
+        if getattr(getattr(self.Object, "Proxy", None), "mesh", None) is None:
+            # a reopened file: the proxy holds no mesh until the next recompute; bound the
+            # tree once the document has finished loading (not inside the restore)
+            from PySide import QtCore
+            QtCore.QTimer.singleShot(0, self._refresh_restored)
+
+    def _refresh_restored(self):
+        try:
+            if self.Object.Document is None:
+                return
+        except ReferenceError:
+            return
+        self.refresh(fresh=True)
+        self.refresh_members()
 
     def refresh_members(self):
         """Re-colour and re-place the members (membership, kernel or placement changed),
@@ -312,14 +326,33 @@ class ViewProviderFacetonGroup(_Base):
     def onChanged(self, vobj, prop):
         pass
 
+    def doubleClicked(self, vobj):
+        """A predefined group opens its parameters panel; others do the default."""
+        obj = vobj.Object
+        if not getattr(obj, "Preset", ""):
+            return False
+        import FreeCADGui
+        from .taskpanels import PresetTaskPanel
+        if FreeCADGui.Control.activeDialog():
+            return False
+        FreeCADGui.Control.showDialog(PresetTaskPanel(obj))
+        return True
+
     def onDelete(self, vobj, subelements):
         # deleting a group keeps its members (they move up to the parent)
         return True
 
-    def local_mesh(self):
-        """The proxy's last mesh in this object's own frame, or None."""
+    def local_mesh(self, fresh: bool = False):
+        """The proxy's last mesh (or, with ``fresh``, the tree bounded now) in this object's
+        own frame, or None."""
         obj = self.Object
         mesh = getattr(getattr(obj, "Proxy", None), "mesh", None)
+        if mesh is None and fresh:
+            from ..objects.group import mesh_of
+            try:
+                mesh = mesh_of(obj)
+            except Exception:        # a model that does not bound (bad input): no overlay
+                mesh = None
         if mesh is None:
             return None
         import numpy as np
@@ -331,11 +364,11 @@ class ViewProviderFacetonGroup(_Base):
                       [m.A31, m.A32, m.A33, m.A34]])
         return mesh.vertices @ a[:, :3].T + a[:, 3], mesh
 
-    def refresh(self):
+    def refresh(self, fresh: bool = False):
         """Rebuild the open-edge and box-face overlays from the proxy's mesh."""
         if not hasattr(self, "edge_coords"):
             return
-        got = self.local_mesh()
+        got = self.local_mesh(fresh)
         if got is None:
             self.edge_lines.coordIndex.setNum(0)
             self.box_faces.coordIndex.setNum(0)

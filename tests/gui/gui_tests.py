@@ -605,3 +605,32 @@ class TestMoreCommands(GuiCase):
         alive = [t.name for t in threading.enumerate()
                  if t.name.startswith("faceton-") and t.is_alive()]
         self.assertEqual(alive, [])
+
+
+class TestReopen(GuiCase):
+    def test_saved_file_reopens_with_its_view_providers(self):
+        from FacetonWorkbench import make
+        from FacetonWorkbench.gui.viewproviders import (ViewProviderFaceton,
+                                                        ViewProviderFacetonGroup)
+        model, f = self.box(roof=False)
+        make.make_group([f["west"], f["south"]], kernel=f["west"])
+        self.doc.recompute()
+        path = os.path.join(self.tmp, "box.FCStd")
+        model_name = model.Name
+        self.doc.saveAs(path)
+        FreeCAD.closeDocument(self.doc.Name)
+        process()
+        self.doc = FreeCAD.openDocument(path)
+        process(0.3)                                # the deferred overlay refresh runs
+        objs = {o.Label: o for o in self.doc.Objects}
+        self.assertIsInstance(objs["west"].ViewObject.Proxy, ViewProviderFaceton)
+        self.assertEqual(objs["west"].ViewObject.DisplayMode, "Disk")
+        model = self.doc.getObject(model_name)
+        vp = model.ViewObject.Proxy
+        self.assertIsInstance(vp, ViewProviderFacetonGroup)
+        self.assertGreater(vp.edge_lines.coordIndex.getNum(), 0,
+                           "open edges shown again without a recompute")
+        red = tuple(round(c, 2) for c in __import__(
+            "FacetonWorkbench.gui.viewproviders", fromlist=["RED"]).RED)
+        self.assertEqual(self.colour(objs["south"]), red)
+        self.assertEqual(objs["west"].ViewObject.Proxy.ring_switch.whichChild.getValue(), 0)

@@ -128,6 +128,9 @@ class NewModel(_Command):
         _settle()
         doc = _doc() or FreeCAD.newDocument()
         model = make.make_model(doc=doc)
+        margin = pref("SceneMargin")
+        if margin > 0 and "Margin" in model.PropertiesList:   # when the model layer has it
+            model.Margin = margin
         FreeCADGui.Selection.clearSelection()
         FreeCADGui.Selection.addSelection(model)
         doc.recompute()
@@ -152,8 +155,11 @@ class AddFaceton(_Command):
         ctl.settle()
         pl = placement_in_front_of_view()
         b = ctl.binding
-        if b is not None and b.target is not None and b.model == model:
-            pl = b.target.getGlobalPlacement()
+        if b is not None and b.model == model:
+            from ..binding import active_faceton
+            active = active_faceton(model)      # the disk on the device: its pose
+            if active is not None:
+                pl = active.getGlobalPlacement()
         n = pl.Rotation.multVec(FreeCAD.Vector(0, 0, 1))
         obj = make.make_faceton(tuple(pl.Base), tuple(n), parent=model)
         model.Document.recompute()

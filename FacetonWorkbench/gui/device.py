@@ -25,7 +25,7 @@ from PySide import QtCore
 
 from .. import binding as bindmod
 from ..objects.common import is_model, root_model
-from .common import error, message, pref, source_url, translate, warning
+from .common import PARAM_PATH, error, message, pref, source_url, translate, warning
 
 SPACEBALL = "User parameter:BaseApp/Spaceball/Motion"
 
@@ -39,6 +39,9 @@ class SpaceballPause:
     """
 
     KEYS = ("Translations", "Rotations")
+    #: our own record of the saved values, so that a crash while paused is undone at the
+    #: next start (:meth:`recover`) instead of leaving the user's SpaceMouse dead
+    MARK = "SpaceballPausedState"
 
     def __init__(self):
         self._saved = None
@@ -48,24 +51,47 @@ class SpaceballPause:
         return self._saved is not None
 
     def pause(self):
+        import json
         if self._saved is not None:
             return
         grp = FreeCAD.ParamGet(SPACEBALL)
         present = set(grp.GetBools())
         self._saved = {k: (grp.GetBool(k, True) if k in present else None) for k in self.KEYS}
+        FreeCAD.ParamGet(PARAM_PATH).SetString(self.MARK, json.dumps(self._saved))
         for k in self.KEYS:
             grp.SetBool(k, False)
 
     def restore(self):
         if self._saved is None:
             return
+        self._put_back(self._saved)
+        self._saved = None
+
+    @classmethod
+    def _put_back(cls, saved):
         grp = FreeCAD.ParamGet(SPACEBALL)
-        for k, v in self._saved.items():
+        for k, v in saved.items():
             if v is None:
                 grp.RemBool(k)
             else:
-                grp.SetBool(k, v)
-        self._saved = None
+                grp.SetBool(k, bool(v))
+        FreeCAD.ParamGet(PARAM_PATH).RemString(cls.MARK)
+
+    @classmethod
+    def recover(cls) -> bool:
+        """Restore the camera settings a previous session paused and never restored."""
+        import json
+        text = FreeCAD.ParamGet(PARAM_PATH).GetString(cls.MARK, "")
+        if not text:
+            return False
+        try:
+            saved = json.loads(text)
+        except ValueError:
+            saved = {k: None for k in cls.KEYS}
+        cls._put_back({k: saved.get(k) for k in cls.KEYS})
+        warning(translate("Facetons", "Facetons: restored the SpaceMouse camera settings "
+                          "that an earlier session had paused"))
+        return True
 
 
 def snapper_from_prefs() -> bindmod.Snapper:

@@ -34,6 +34,8 @@ def initialize(wb):
     FreeCADGui.addLanguagePath(os.path.join(RESOURCES, "translations"))
     FreeCADGui.updateLocale()
     FreeCADGui.addPreferencePage(ui_file("preferences"), "Facetons")
+    from .device import SpaceballPause
+    SpaceballPause.recover()          # a crash while a faceton was driven
 
 
 def activated():

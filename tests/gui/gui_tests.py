@@ -634,3 +634,25 @@ class TestReopen(GuiCase):
             "FacetonWorkbench.gui.viewproviders", fromlist=["RED"]).RED)
         self.assertEqual(self.colour(objs["south"]), red)
         self.assertEqual(objs["west"].ViewObject.Proxy.ring_switch.whichChild.getValue(), 0)
+
+
+class TestSpaceball(GuiCase):
+    def test_pause_restore_and_recover_after_a_crash(self):
+        from FacetonWorkbench.gui.device import SPACEBALL, SpaceballPause
+        grp = FreeCAD.ParamGet(SPACEBALL)
+        grp.RemBool("Translations")
+        grp.SetBool("Rotations", False)            # the user's own choice, kept
+        p = SpaceballPause()
+        p.pause()
+        self.assertFalse(grp.GetBool("Translations", True))
+        self.assertFalse(grp.GetBool("Rotations", True))
+        p.restore()
+        self.assertNotIn("Translations", grp.GetBools(), "absent before, absent after")
+        self.assertFalse(grp.GetBool("Rotations", True))
+        grp.SetBool("Rotations", True)
+        SpaceballPause().pause()                   # ... and FreeCAD dies here
+        self.assertFalse(grp.GetBool("Rotations", True))
+        self.assertTrue(SpaceballPause.recover())  # what the next start does
+        self.assertTrue(grp.GetBool("Rotations", False))
+        self.assertNotIn("Translations", grp.GetBools())
+        self.assertFalse(SpaceballPause.recover(), "nothing left to recover")

@@ -75,6 +75,21 @@ def report(exc: Exception, title: str):
                               text)
 
 
+def with_labels(exc: Exception, doc) -> Exception:
+    """An open-shell error as the user reads it: facetons by Label (the tree's names)."""
+    from ..shapes import OpenShellError
+    if not isinstance(exc, OpenShellError):
+        return exc
+    labels = []
+    for name in exc.facetons:
+        obj = doc.getObject(name)
+        labels.append(obj.Label if obj is not None else name)
+    return RuntimeError(translate(
+        "Facetons", "the model is not closed: {n} open edge(s) on {facetons}; move or add "
+        "facetons so that these faces are bounded on every side").format(
+            n=exc.open_edges, facetons=", ".join(labels)))
+
+
 def _file_dialog(save: bool, title: str, filt: str, default: str = ""):
     dlg = QtGui.QFileDialog(FreeCADGui.getMainWindow(), title, default, filt)
     dlg.setOption(QtGui.QFileDialog.DontUseNativeDialog, True)
@@ -378,7 +393,7 @@ class ToSolids(_Command):
         try:
             solids = bim.make_solids(model)
         except Exception as e:
-            report(e, translate("Facetons", "Convert to solids"))
+            report(with_labels(e, model.Document), translate("Facetons", "Convert to solids"))
             return
         model.Document.recompute()
         message(translate("Facetons", "Facetons: {n} solid(s), {v:.3f} m³").format(
@@ -413,7 +428,7 @@ def export_ifc(model, path):
         site = bim.make_bim(model)
         bim.export_ifc([site], path)
     except Exception as e:
-        report(e, translate("Facetons", "Export IFC"))
+        report(with_labels(e, doc), translate("Facetons", "Export IFC"))
         return None
     message(translate("Facetons", "Facetons: wrote {path}").format(path=path))
     return site

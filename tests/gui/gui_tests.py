@@ -265,7 +265,25 @@ class TestModelCommands(GuiCase):
         model, f = self.box(roof=False)
         n = len(self.doc.Objects)
         self.select(model)
-        self.run_command("Faceton_ToSolids")          # open: reported, nothing made
+        # open: a message box names the facetons with open edges, nothing is made
+        seen = {}
+
+        def close_box():
+            box = QtGui.QApplication.activeModalWidget()
+            if isinstance(box, QtGui.QMessageBox):
+                seen["text"] = box.text()
+                box.accept()
+            else:
+                QtCore.QTimer.singleShot(50, close_box)
+
+        os.environ.pop("FACETON_GUI_NO_DIALOGS", None)
+        try:
+            QtCore.QTimer.singleShot(50, close_box)
+            self.run_command("Faceton_ToSolids")
+        finally:
+            os.environ["FACETON_GUI_NO_DIALOGS"] = "1"
+        self.assertIn("not closed", seen.get("text", ""))
+        self.assertIn("west", seen["text"])
         self.assertEqual(len(self.doc.Objects), n)
         from FacetonWorkbench import make
         make.make_faceton(ROOF[1], ROOF[2], parent=model)

@@ -910,78 +910,128 @@ class _Graph:
         self.ctx = ctx
         V = pc.V
         self.V = V
-        npieces = len(pc.pieces)
-        self.cent = [_centroid([V[i] for i in p[0]]) for p in pc.pieces]
-        edge_users: Dict[tuple, List[Tuple[int, int]]] = defaultdict(list)
-        for pi, (ids, labs, srcs, fi) in enumerate(pc.pieces):
-            m = len(ids)
-            for i in range(m):
-                a, b = ids[i], ids[(i + 1) % m]
-                edge_users[(a, b) if a < b else (b, a)].append((pi, i))
+        pieces = pc.pieces
+        npieces = len(pieces)
+        cent = []
+        for p in pieces:
+            cent.append(_centroid([V[i] for i in p[0]]))
+        self.cent = cent
         merge = ctx.merge
         cuts = pc.cuts
-        self.touch: List[set] = [set() for _ in range(npieces)]
+        line_group = pc.line_group
+        # every piece edge by its vertex pair; cut edges (label ("k", k)) listed apart
+        edge_users: Dict[tuple, List[Tuple[int, int]]] = {}
+        cut_rec = []  # (edge key, piece, cut index of the label)
+        for pi, p in enumerate(pieces):
+            ids, labs = p[0], p[1]
+            m = len(ids)
+            for i in range(m):
+                a = ids[i]
+                b = ids[i + 1] if i + 1 < m else ids[0]
+                key = (a, b) if a < b else (b, a)
+                lst = edge_users.get(key)
+                if lst is None:
+                    edge_users[key] = [(pi, i)]
+                else:
+                    lst.append((pi, i))
+                lab = labs[i]
+                if lab[0] == "k":
+                    cut_rec.append((key, pi, lab[1]))
+        touch: List[set] = [set() for _ in range(npieces)]
+        self.touch = touch
         self.adj: List[list] = [[] for _ in range(npieces)]
+        Vn = np.asarray(V, dtype=float)
+        if cuts:
+            UT = np.array([c.ut for c in cuts], dtype=float)
+            T0 = np.array([c.t0 for c in cuts], dtype=float)
+            T1 = np.array([c.t1 for c in cuts], dtype=float)
 
-        def on_cut(k, a, b):
-            """Overlap length with S_k, and whether the edge lies within S_k."""
-            c = cuts[k]
-            ta, tb = _dot(V[a], c.ut), _dot(V[b], c.ut)
-            lo, hi = (ta, tb) if ta < tb else (tb, ta)
-            ov = min(hi, c.t1) - max(lo, c.t0)
-            return ov, (lo >= c.t0 - merge and hi <= c.t1 + merge)
+        def on_cuts(ea, eb, ek):
+            """Per (edge, cut): overlap length with S_k, and whether the edge lies within
+            S_k (the arithmetic of the scalar version, column by column)."""
+            pa, pb, u = Vn[ea], Vn[eb], UT[ek]
+            ta = pa[:, 0] * u[:, 0] + pa[:, 1] * u[:, 1] + pa[:, 2] * u[:, 2]
+            tb = pb[:, 0] * u[:, 0] + pb[:, 1] * u[:, 1] + pb[:, 2] * u[:, 2]
+            lo = np.minimum(ta, tb)
+            hi = np.maximum(ta, tb)
+            t0, t1 = T0[ek], T1[ek]
+            ov = np.minimum(hi, t1) - np.maximum(lo, t0)
+            return ov > merge, (lo >= t0 - merge) & (hi <= t1 + merge)
 
-        # contacts of original edges with the intersections of their face (G8)
+        # contacts of original edges with the intersections of their face (G8): every
+        # (original edge of a cut face, cut of that face) pair, tested in one go
         seam: Dict[tuple, set] = {}
-        owner = pc.U.owner
-        # every (original edge of a cut face, cut of that face) pair, tested in one go
-        rows = []   # (piece, a, b)
-        rk = []     # row index, cut index
+        r_pi, r_a, r_b, r_nk, r_off = [], [], [], [], []
+        allks = []
         for fi, ks in pc.face_cuts.items():
+            off = len(allks)
+            allks.extend(ks)
+            nk = len(ks)
             for pi in pc.face_pieces(fi):
-                ids, labs = pc.pieces[pi][0], pc.pieces[pi][1]
+                ids, labs = pieces[pi][0], pieces[pi][1]
                 m = len(ids)
                 for i in range(m):
                     if labs[i][0] != "k":  # cut edges are handled below
-                        r = len(rows)
-                        rows.append((pi, ids[i], ids[(i + 1) % m]))
-                        rk.extend((r, k) for k in ks)
-        if rk:
-            rk_a = np.array(rk, dtype=np.int64)
-            o = np.asarray(pc.other_owner, dtype=np.int64)[rk_a[:, 1]]
+                        r_pi.append(pi)
+                        r_a.append(ids[i])
+                        r_b.append(ids[i + 1] if i + 1 < m else ids[0])
+                        r_nk.append(nk)
+                        r_off.append(off)
+        if r_pi:
+            nk = np.array(r_nk, dtype=np.int64)
+            rows = np.repeat(np.arange(len(r_pi)), nk)
+            first = np.cumsum(nk) - nk
+            kk = np.array(allks, dtype=np.int64)[
+                np.arange(len(rows)) - np.repeat(first, nk) + np.repeat(np.array(r_off, dtype=np.int64), nk)]
+            o = np.asarray(pc.other_owner, dtype=np.int64)[kk]
             n, d = ctx.N[o], ctx.D[o]
-            ends = np.array([(a, b) for _, a, b in rows], dtype=np.int64)[rk_a[:, 0]]
-            Vn = np.asarray(V, dtype=float)
-            on = (np.abs(np.einsum("ij,ij->i", Vn[ends[:, 0]], n) - d) <= merge) & \
-                 (np.abs(np.einsum("ij,ij->i", Vn[ends[:, 1]], n) - d) <= merge)
-            for r, k in rk_a[on].tolist():
-                pi, a, b = rows[r]
-                ov, within = on_cut(k, a, b)
-                if ov > merge:
-                    self.touch[pi].add(k)
-                    if within:
+            ea = np.array(r_a, dtype=np.int64)[rows]
+            eb = np.array(r_b, dtype=np.int64)[rows]
+            on = (np.abs(np.einsum("ij,ij->i", Vn[ea], n) - d) <= merge) & \
+                 (np.abs(np.einsum("ij,ij->i", Vn[eb], n) - d) <= merge)
+            sel = np.nonzero(on)[0]
+            if len(sel):
+                ea, eb, kk, rows = ea[sel], eb[sel], kk[sel], rows[sel]
+                over, within = on_cuts(ea, eb, kk)
+                for r, a, b, k, w in zip(rows[over].tolist(), ea[over].tolist(), eb[over].tolist(),
+                                         kk[over].tolist(), within[over].tolist()):
+                    touch[r_pi[r]].add(k)
+                    if w:
                         seam.setdefault((a, b) if a < b else (b, a), set()).add(k)
-        pieces = pc.pieces
+        # cut edges: contacts with every intersection on their line
+        barriers: Dict[tuple, set] = {}
+        if cut_rec:
+            t_key, t_pi, t_k = [], [], []
+            for key, pi, k0 in cut_rec:
+                barriers.setdefault(key, set())
+                for k in line_group[k0]:
+                    t_key.append(key)
+                    t_pi.append(pi)
+                    t_k.append(k)
+            ek = np.array(t_k, dtype=np.int64)
+            ab = np.array(t_key, dtype=np.int64)
+            over, within = on_cuts(ab[:, 0], ab[:, 1], ek)
+            for j in np.nonzero(over)[0].tolist():
+                touch[t_pi[j]].add(t_k[j])
+            for j in np.nonzero(over & within)[0].tolist():
+                barriers[t_key[j]].add(t_k[j])
+        for key, bs in seam.items():
+            s = barriers.get(key)
+            if s is None:
+                barriers[key] = set(bs)
+            else:
+                s |= bs
+        owner = pc.U.owner
+        adj = self.adj
         for (a, b), users in edge_users.items():
-            # an existing edge between two faces of one faceton (a seam left by an earlier
-            # cut) lying within S is a cut through that faceton's surface: a barrier
-            bset = seam.get((a, b))
-            cut_users = [(pi, pieces[pi][1][i][1]) for pi, i in users if pieces[pi][1][i][0] == "k"]
-            barrier = None
-            if cut_users or bset:
-                bs = set(bset) if bset else set()
-                for pi, k0 in cut_users:
-                    for k in pc.line_group[k0]:
-                        ov, within = on_cut(k, a, b)
-                        if ov > merge:
-                            self.touch[pi].add(k)
-                            if within:
-                                bs.add(k)
-                # an edge within several intersections on one line (one plane, several
-                # faces) is one barrier: closed when the other unit arrived at any of them
-                barrier = tuple(sorted(bs)) or None
             if len(users) < 2:
                 continue
+            # an existing edge between two faces of one faceton (a seam left by an earlier
+            # cut) lying within S is a cut through that faceton's surface: a barrier; an
+            # edge within several intersections on one line (one plane, several faces) is
+            # one barrier: closed when the other unit arrived at any of them
+            bs = barriers.get((a, b))
+            barrier = tuple(sorted(bs)) or None if bs is not None else None
             va, vb = V[a], V[b]
             mid = (0.5 * (va[0] + vb[0]), 0.5 * (va[1] + vb[1]), 0.5 * (va[2] + vb[2]))
             for x in range(len(users)):
@@ -989,10 +1039,10 @@ class _Graph:
                     p, q = users[x][0], users[y][0]
                     if p == q:
                         continue
-                    fp, fq = pc.pieces[p][3], pc.pieces[q][3]
+                    fp, fq = pieces[p][3], pieces[q][3]
                     bar = barrier if fp == fq or owner[fp] == owner[fq] else None
-                    self.adj[p].append((q, bar, mid))
-                    self.adj[q].append((p, bar, mid))
+                    adj[p].append((q, bar, mid))
+                    adj[q].append((p, bar, mid))
         self.reached = [False] * npieces
         self.dist = [math.inf] * npieces
         self._comp = None

@@ -4,8 +4,9 @@ Run ``/usr/bin/python3 bench/bench_gui.py [frames]``: it starts ``freecad`` unde
 ``xvfb-run`` with a temporary HOME that links this repository as a user module, runs itself
 inside the GUI and prints the table. (Inside FreeCAD it is ``freecad bench/bench_gui.py``.)
 
-What is measured, for a 100-faceton model (16 closed boxes of 6 facetons, and a 4-faceton
-pillar), while a device grab drags one roof up and down, frame by frame:
+What is measured, for two 100-faceton models -- ``grid``: 16 closed boxes of 6 facetons and
+a 4-faceton pillar; ``tower``: one round tower whose 100 facetons all bound each other --
+while a device grab drags a roof up and down, frame by frame:
 
 * **preview** (what the workbench does): the binding applies the pose (clutch, Placement),
   the kernel bounds the model (``bounding.bound`` via the model's tree) and the mesh is
@@ -54,12 +55,34 @@ def model_100(make, doc):
     return model, k
 
 
+def tower_100(make, doc):
+    """One round tower: 98 walls round a circle of 5 m radius, a roof and a floor (100
+    facetons bounding each other in one closed shell -- the kernel's harder case)."""
+    import math
+    model = make.make_model(doc=doc, name="Tower")
+    n = 98
+    for k in range(n):
+        a = 2 * math.pi * k / n
+        make.make_faceton((5000 * math.cos(a), 5000 * math.sin(a), 1500),
+                          (math.cos(a), math.sin(a), 0), parent=model, label=f"W{k}")
+    make.make_faceton((0, 0, 3000), (0, 0, 1), parent=model, label="roof")
+    make.make_faceton((0, 0, 0), (0, 0, -1), parent=model, label="floor")
+    doc.recompute()
+    return model, n + 2
+
+
+MODELS = {
+    "grid": (model_100, "F28", "16 closed boxes on a grid and a pillar"),
+    "tower": (tower_100, "roof", "one round tower, 98 walls + roof + floor, one shell"),
+}
+
+
 def pct(values, q):
     s = sorted(values)
     return s[min(len(s) - 1, int(round(q * (len(s) - 1))))]
 
 
-def run_in_gui(frames=120):
+def run_in_gui(frames=120, which="grid"):
     import FreeCAD
     import FreeCADGui
     from PySide import QtGui
@@ -71,13 +94,14 @@ def run_in_gui(frames=120):
 
     FreeCADGui.activateWorkbench("FacetonWorkbench")
     doc = FreeCAD.newDocument("BenchGui")
-    model, n = model_100(make, doc)
+    build, grab_label, what = MODELS[which]
+    model, n = build(make, doc)
     view = FreeCADGui.ActiveDocument.ActiveView
     view.viewIsometric()
     view.fitAll()
     QtGui.QApplication.processEvents()
     mesh0 = model_mesh(model)
-    roof = [o for o in model.Group if o.Label == "F28"][0]     # the roof of box (1, 0)
+    roof = [o for o in model.Group if o.Label == grab_label][0]   # a roof is dragged
 
     def poses():
         # up 600 mm and back down, 10 mm a frame (a smooth hand)
@@ -138,8 +162,8 @@ def run_in_gui(frames=120):
         ("preview frame total", t_frame),
         ("baseline: Part rebuild per frame", t_base),
     ]
-    lines = [f"bench_gui: {n} facetons, {faces} faces in the preview mesh, {frames} frames "
-             f"(FreeCAD {'.'.join(FreeCAD.Version()[:3])}, GUI under Xvfb)",
+    lines = [f"bench_gui [{which}: {what}]: {n} facetons, {faces} faces in the preview mesh, "
+             f"{frames} frames (FreeCAD {'.'.join(FreeCAD.Version()[:3])}, GUI under Xvfb)",
              f"{'step':36s} {'median ms':>10s} {'p90 ms':>9s}"]
     for name, v in rows:
         lines.append(f"{name:36s} {med(v):10.2f} {pct(v, 0.9):9.2f}")
@@ -152,6 +176,10 @@ def run_in_gui(frames=120):
     lines.append(f"(mesh before the drag: {len(mesh0.faces)} faces)")
     FreeCAD.closeDocument(doc.Name)
     return "\n".join(lines)
+
+
+def run_all(frames):
+    return "\n\n".join(run_in_gui(frames, which) for which in MODELS)
 
 
 def inside_freecad():
@@ -167,7 +195,7 @@ def main_inside():
     frames = int(os.environ.get("FACETON_BENCH_FRAMES", "120"))
     code = 0
     try:
-        text = run_in_gui(frames)
+        text = run_all(frames)
     except Exception:
         import traceback
         text = "bench_gui failed:\n" + traceback.format_exc()

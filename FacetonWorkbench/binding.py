@@ -290,10 +290,15 @@ class Binding:
                 self._clutch.update(pose)     # keep the clutch's idea of the device current
             return False
         if not self._alive(self.target):
-            # the object was deleted under us (undo, user): stop quietly
+            # deleted under us (an undo, the user): carry on with the active faceton the
+            # document has now (an undone placing brings the previous one back), else stop
             self._end_gesture()
-            self._set_state(IDLE)
             self.target = None
+            active = active_faceton(self.model)
+            if active is not None:
+                self._follow(active)
+            else:
+                self._set_state(IDLE)
             return False
         if self._clutch is None:            # absolute following: the disk is the device
             obj_pose = pose

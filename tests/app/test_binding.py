@@ -145,6 +145,22 @@ class TestBindingGestures(BindingCase):
         self.doc.undo()
         self.assertTrue(east.Placement.Base.isEqual(FreeCAD.Vector(4000, 1500, 1250), 1e-6))
 
+    def test_undo_of_a_placing_hands_the_device_the_previous_disk(self):
+        b = binding.Binding(self.model, mode="absolute")
+        first = b.start()
+        b.feed(Pose((2000, 1500, 2500)))
+        b.place()
+        second_name = b.target.Name
+        self.assertNotEqual(second_name, first.Name)
+        self.doc.undo()                       # the placing (and the motion before it)
+        self.assertIsNone(self.doc.getObject(second_name), "the new disk is gone")
+        b.feed(Pose((2000, 1500, 2600)))      # the device goes on
+        self.assertEqual(b.state, binding.FOLLOWING)
+        self.assertEqual(b.target.Name, first.Name)
+        self.assertEqual(b.target.State, "Active")
+        b.feed(Pose((100, 200, 300)))
+        self.assertTrue(b.target.Placement.Base.isEqual(FreeCAD.Vector(100, 200, 300), 1e-9))
+
     def test_grab_a_group_by_its_kernel(self):
         g = make.make_group([self.f["west"], self.f["south"]], kernel=self.f["west"],
                             parent=self.model)

@@ -674,3 +674,39 @@ class TestSpaceball(GuiCase):
         self.assertTrue(grp.GetBool("Rotations", False))
         self.assertNotIn("Translations", grp.GetBools())
         self.assertFalse(SpaceballPause.recover(), "nothing left to recover")
+
+
+class TestSpaceMouse(GuiCase):
+    def test_recorded_spacemouse_reports_carry_and_place_the_disk(self):
+        """A SpaceMouse's recorded HID reports (the honest stand-in for the device): the
+        cap pushed away carries the yellow disk along +Y, button 1 places it."""
+        from FacetonWorkbench.devices.hid_source import write_hidlog
+        from FacetonWorkbench.gui.device import controller
+        model, f = self.box()
+        log = os.path.join(self.tmp, "push.hidlog")
+
+        def i16(v):
+            return [v & 0xFF, (v >> 8) & 0xFF]
+
+        zero_t, zero_r = bytes([1] + [0] * 6), bytes([2] + [0] * 6)
+        push = bytes([1] + i16(0) + i16(-300 & 0xFFFF) + i16(0))   # device -y: away
+        reports = [(0.0, zero_t), (0.0, zero_r)]
+        reports += [(0.05 + 0.05 * i, push) for i in range(10)]
+        reports += [(0.6, zero_t), (0.8, bytes([3, 0x02])), (0.85, bytes([3, 0x00])),
+                    (1.0, zero_t)]
+        write_hidlog(log, reports)
+        ctl = controller()
+        self.assertTrue(ctl.connect_device("spacemouse:?replay=" + log, model=model))
+        start = ctl.binding.target
+        p0 = start.getGlobalPlacement().Base
+        deadline = time.monotonic() + 15.0         # a wait for the event, not a timing check
+        while start.State != "Placed" and time.monotonic() < deadline:
+            process(0.05)
+        self.assertEqual(start.State, "Placed", "button 1 placed the disk")
+        self.assertIn(start, model.Group)
+        moved = start.getGlobalPlacement().Base - p0
+        self.assertGreater(moved.y, 100.0, moved)
+        self.assertLess(abs(moved.x) + abs(moved.z), 1.0, moved)
+        nxt = ctl.binding.target
+        self.assertIsNot(nxt, start)
+        self.assertEqual(nxt.State, "Active")

@@ -125,8 +125,8 @@ def _norm(a):
 
 
 def _bbox(pts):
-    return (tuple(min(p[i] for p in pts) for i in range(3)),
-            tuple(max(p[i] for p in pts) for i in range(3)))
+    xs, ys, zs = zip(*pts)
+    return ((min(xs), min(ys), min(zs)), (max(xs), max(ys), max(zs)))
 
 
 def _centroid(pts):
@@ -136,18 +136,22 @@ def _centroid(pts):
 
 def _inward(pts, n):
     """Per edge k of a convex polygon: (p_k, unit in-plane normal pointing inside)."""
-    c = _centroid(pts)
+    c0, c1, c2 = _centroid(pts)
+    n0, n1, n2 = n
     m = len(pts)
     out = []
     for k in range(m):
-        p, q = pts[k], pts[(k + 1) % m]
-        w = _cross(n, _sub(q, p))
-        ln = _norm(w)
+        p = pts[k]
+        q = pts[k + 1] if k + 1 < m else pts[0]
+        p0, p1, p2 = p
+        e0, e1, e2 = q[0] - p0, q[1] - p1, q[2] - p2
+        w0, w1, w2 = n1 * e2 - n2 * e1, n2 * e0 - n0 * e2, n0 * e1 - n1 * e0  # n x (q - p)
+        ln = math.sqrt(w0 * w0 + w1 * w1 + w2 * w2)
         if ln == 0.0:
             continue
-        if _dot(w, _sub(c, p)) < 0:
+        if w0 * (c0 - p0) + w1 * (c1 - p1) + w2 * (c2 - p2) < 0:
             ln = -ln
-        out.append((p, (w[0] / ln, w[1] / ln, w[2] / ln)))
+        out.append((p, (w0 / ln, w1 / ln, w2 / ln)))
     return out
 
 # ------------------------------------------------------------------------------------------
@@ -414,6 +418,13 @@ class _Unit:
         self.hi = hi.max(axis=0) if len(hi) else np.full(3, -np.inf)
         self._comp = None
         self._padded = None
+        self._boxl = None
+
+    def box_lists(self):
+        """Per-face bounding boxes as lists of tuples (lo, hi), computed once per mesh."""
+        if self._boxl is None:
+            self._boxl = ([tuple(x) for x in self.flo.tolist()], [tuple(x) for x in self.fhi.tolist()])
+        return self._boxl
 
     @property
     def comp(self) -> List[int]:
@@ -633,30 +644,42 @@ class _Pieces:
             self.face_cuts[c.fa if side == 0 else c.fb].append(k)
         self.cuts = cuts
         self.side = side
+        self._inw: Dict[int, list] = {}  # per piece: its edges' inward normals (_inward)
         by_face: Dict[int, List[int]] = {}
+        lo_l, hi_l = U.box_lists()
+        faces, fsrc = U.faces, U.src
+        pieces, box = self.pieces, self.box
         for fi in subset:
-            f = U.faces[fi]
-            m = len(f)
-            labs = [("e",) + ((f[i], f[(i + 1) % m]) if f[i] < f[(i + 1) % m]
-                              else (f[(i + 1) % m], f[i])) for i in range(m)]
-            by_face[fi] = [len(self.pieces)]
-            self.pieces.append([list(f), labs, list(U.src[fi]), fi])
-            self.box.append((tuple(U.flo[fi].tolist()), tuple(U.fhi[fi].tolist())))
+            f = faces[fi]
+            labs = [("e", a, b) if a < b else ("e", b, a) for a, b in zip(f, f[1:] + f[:1])]
+            by_face[fi] = [len(pieces)]
+            pieces.append([list(f), labs, list(fsrc[fi]), fi])
+            box.append((lo_l[fi], hi_l[fi]))
         # cuts of one face by one plane (several faces of the partner faceton, e.g. pieces
         # left by an earlier pair, or coplanar facetons) share a line: ``line_group[k]``
         self.line_group: Dict[int, List[int]] = {}
         # the cutting plane of each intersection, as a key: coplanar partner facetons (the
         # ceilings of a row of rooms) cut along one line and make one vertex per edge
         q = ctx.merge
-        self.pk = []
-        for o in other_owner:
-            n = ctx.N[o]
-            self.pk.append((int(round(n[0] * 1e9)), int(round(n[1] * 1e9)), int(round(n[2] * 1e9)),
-                            int(round(float(ctx.D[o]) / q))))
+        if cuts:
+            oo = np.asarray(other_owner, dtype=np.int64)
+            Nn, Dn = ctx.N[oo], ctx.D[oo]
+            keys = np.concatenate([np.rint(Nn * 1e9), np.rint(Dn / q)[:, None]], axis=1)
+            self.pk = [tuple(r) for r in keys.astype(np.int64).tolist()]
+            self.cn = [tuple(r) for r in Nn.tolist()]   # cutting plane n . x = d per cut
+            self.cd = Dn.tolist()
+            Aa = np.array([c.A for c in cuts], dtype=float)
+            Ba = np.array([c.B for c in cuts], dtype=float)
+            self.slo = (np.minimum(Aa, Ba) - q).tolist()   # box of S, grown by merge
+            self.shi = (np.maximum(Aa, Ba) + q).tolist()
+        else:
+            self.pk = []
+        owner = U.owner
         for fi, ks in self.face_cuts.items():
             ks.sort(key=lambda k: cuts[k].key)
+            fn = tuple(ctx.N[owner[fi]].tolist())
             for k in ks:
-                self._apply(fi, k, by_face)
+                self._apply(fi, k, by_face, fn)
             groups: Dict[int, List[int]] = defaultdict(list)
             for k in ks:
                 groups[self.pk[k]].append(k)
@@ -670,43 +693,47 @@ class _Pieces:
     def face_pieces(self, fi):
         return self.by_face[fi]
 
-    def _apply(self, fi, k, by_face):
-        """Split the pieces of face ``fi`` that S_k enters by the plane of intersection k."""
-        ctx = self.ctx
+    def _apply(self, fi, k, by_face, fn):
+        """Split the pieces of face ``fi`` (normal ``fn``) that S_k enters by the plane of
+        intersection k."""
+        eps = self.ctx.eps
+        m = self.ctx.merge
         c = self.cuts[k]
-        other_owner = self.other_owner[k]
-        n = ctx.N[other_owner]
-        d = ctx.D[other_owner]
-        eps = ctx.eps
+        n = self.cn[k]
+        n0, n1, n2 = n
+        d = self.cd[k]
         A, B = c.A, c.B
-        fn = tuple(ctx.N[self.U.owner[fi]].tolist())
-        n = tuple(n.tolist())
-        d = float(d)
+        slo0, slo1, slo2 = self.slo[k]
+        shi0, shi1, shi2 = self.shi[k]
         out = []
-        m = ctx.merge
-        slo = [min(A[i], B[i]) - m for i in range(3)]
-        shi = [max(A[i], B[i]) + m for i in range(3)]
-        box = self.box
+        V, box, pieces, inw = self.V, self.box, self.pieces, self._inw
         for pi in by_face[fi]:
             lo, hi = box[pi]
             # S can only enter a piece whose bounding box it meets
-            if (lo[0] > shi[0] or lo[1] > shi[1] or lo[2] > shi[2] or
-                    hi[0] < slo[0] or hi[1] < slo[1] or hi[2] < slo[2]):
+            if (lo[0] > shi0 or lo[1] > shi1 or lo[2] > shi2 or
+                    hi[0] < slo0 or hi[1] < slo1 or hi[2] < slo2):
                 out.append(pi)
                 continue
-            ids, labs, srcs, _ = self.pieces[pi]
-            pts = [self.V[i] for i in ids]
-            s = [_dot(v, n) - d for v in pts]
-            if max(s) <= eps or min(s) >= -eps or not _enters(pts, fn, A, B, m):
+            ids, labs, srcs, _ = pieces[pi]
+            pts = [V[i] for i in ids]
+            s = [v[0] * n0 + v[1] * n1 + v[2] * n2 - d for v in pts]
+            if max(s) <= eps or min(s) >= -eps:
+                out.append(pi)
+                continue
+            w = inw.get(pi)
+            if w is None:
+                w = inw[pi] = _inward(pts, fn)
+            if not _enters_inward(w, A, B, m):
                 out.append(pi)
                 continue
             pos, neg = self._split(ids, labs, srcs, s, n, d, k, self.cut_src[k])
-            self.pieces[pi] = [pos[0], pos[1], pos[2], fi]
-            box[pi] = _bbox([self.V[i] for i in pos[0]])
+            pieces[pi] = [pos[0], pos[1], pos[2], fi]
+            del inw[pi]
+            box[pi] = _bbox([V[i] for i in pos[0]])
             out.append(pi)
-            self.pieces.append([neg[0], neg[1], neg[2], fi])
-            box.append(_bbox([self.V[i] for i in neg[0]]))
-            out.append(len(self.pieces) - 1)
+            pieces.append([neg[0], neg[1], neg[2], fi])
+            box.append(_bbox([V[i] for i in neg[0]]))
+            out.append(len(pieces) - 1)
         by_face[fi] = out
 
     def _vertex(self, lab, k, a, b, sa, sb, n, d):
@@ -853,10 +880,19 @@ def _enters(pts, normal, A, B, merge) -> bool:
     """True when the segment AB runs through the interior of the convex polygon ``pts``
     over more than ``merge`` (clipped against every edge's inward half-plane, shrunk by
     ``merge`` so that a segment along the boundary does not count)."""
+    return _enters_inward(_inward(pts, normal), A, B, merge)
+
+
+def _enters_inward(inward, A, B, merge) -> bool:
+    """:func:`_enters` for a polygon given by its edges' inward normals (:func:`_inward`)."""
     t0, t1 = 0.0, 1.0
-    for p, w in _inward(pts, normal):
-        x = _dot(w, _sub(A, p))
-        y = _dot(w, _sub(B, p))
+    a0, a1, a2 = A
+    b0, b1, b2 = B
+    for p, w in inward:
+        p0, p1, p2 = p
+        w0, w1, w2 = w
+        x = w0 * (a0 - p0) + w1 * (a1 - p1) + w2 * (a2 - p2)
+        y = w0 * (b0 - p0) + w1 * (b1 - p1) + w2 * (b2 - p2)
         if x <= merge and y <= merge:
             return False
         if x < merge:
@@ -1314,7 +1350,12 @@ def _t_junctions(ctx, verts, faces, srcs, lines):
         for v in f:
             v2f[v].append(fi)
     seen = set()
+    same = set()  # lines given twice, bit for bit (cuts of one pair of planes): one key
     for x0, u in lines:
+        raw = (x0.tobytes(), u.tobytes())
+        if raw in same:
+            continue
+        same.add(raw)
         k = int(np.argmax(np.abs(u)))
         if u[k] < 0:
             u = -u  # one key per line, whichever way its direction points

@@ -75,6 +75,27 @@ def report(exc: Exception, title: str):
                               text)
 
 
+def script(lines, modules=("FacetonWorkbench.make",), result=None):
+    """Run ``lines`` through the Python console, as Draft does: the console shows the
+    scripting calls and a macro recorder records them. Returns the value of the console
+    variable ``result`` afterwards (None if not given). Exceptions propagate."""
+    import __main__
+    for m in modules:
+        FreeCADGui.addModule(m)
+    for line in lines:
+        FreeCADGui.doCommand(line)
+    return getattr(__main__, result, None) if result else None
+
+
+def _py(obj) -> str:
+    """Console expression for a document object."""
+    return f"FreeCAD.getDocument({obj.Document.Name!r}).getObject({obj.Name!r})"
+
+
+def _vec(v) -> str:
+    return "(" + ", ".join(f"{float(c):.12g}" for c in v) + ")"
+
+
 def with_labels(exc: Exception, doc) -> Exception:
     """An open-shell error as the user reads it: facetons by Label (the tree's names)."""
     from ..shapes import OpenShellError
@@ -139,10 +160,10 @@ class NewModel(_Command):
         return True
 
     def Activated(self):
-        from .. import make
         _settle()
         doc = _doc() or FreeCAD.newDocument()
-        model = make.make_model(doc=doc)
+        model = script([f"model = FacetonWorkbench.make.make_model("
+                        f"doc=FreeCAD.getDocument({doc.Name!r}))"], result="model")
         margin = pref("SceneMargin")
         if margin > 0 and "Margin" in model.PropertiesList:   # when the model layer has it
             model.Margin = margin
@@ -159,7 +180,6 @@ class AddFaceton(_Command):
     accel = "F, A"
 
     def Activated(self):
-        from .. import make
         from .device import controller, placement_in_front_of_view
         ctl = controller()
         model = current_model()
@@ -176,8 +196,9 @@ class AddFaceton(_Command):
             if active is not None:
                 pl = active.getGlobalPlacement()
         n = pl.Rotation.multVec(FreeCAD.Vector(0, 0, 1))
-        obj = make.make_faceton(tuple(pl.Base), tuple(n), parent=model)
-        model.Document.recompute()
+        obj = script([f"faceton = FacetonWorkbench.make.make_faceton({_vec(pl.Base)}, "
+                      f"{_vec(n)}, parent={_py(model)})",
+                      "faceton.Document.recompute()"], result="faceton")
         FreeCADGui.Selection.clearSelection()
         FreeCADGui.Selection.addSelection(obj)
 
@@ -233,8 +254,9 @@ def _make_preset_command(kind, suffix, menu, tip):
             mark = len(doc.UndoNames)
             doc.openTransaction("Add " + kind)
             try:
-                grp = presets.make_preset(kind, tuple(pl.Base), tuple(n), parent=model)
-                doc.recompute()
+                grp = script([f"group = FacetonWorkbench.make.make_preset({kind!r}, "
+                              f"{_vec(pl.Base)}, {_vec(n)}, parent={_py(model)})",
+                              "group.Document.recompute()"], result="group")
             except Exception as e:
                 doc.abortTransaction()
                 report(e, menu)
@@ -281,16 +303,17 @@ class GroupSelection(_Command):
                                      for o in sel)
 
     def Activated(self):
-        from .. import make
         _settle()
         sel = _selection()
         kernel = next((o for o in sel if is_faceton(o)), None)
+        members = ", ".join(_py(o) for o in sel)
         try:
-            grp = make.make_group(sel, kernel=kernel)
+            grp = script([f"group = FacetonWorkbench.make.make_group([{members}], "
+                          f"kernel={_py(kernel) if kernel is not None else 'None'})",
+                          "group.Document.recompute()"], result="group")
         except Exception as e:
             report(e, translate("Facetons", "Group"))
             return
-        grp.Document.recompute()
         FreeCADGui.Selection.clearSelection()
         FreeCADGui.Selection.addSelection(grp)
 
@@ -386,12 +409,12 @@ class ToSolids(_Command):
         return current_model() is not None
 
     def Activated(self):
-        from .. import bim
         _settle()
         model = current_model()
         model.Document.recompute()
         try:
-            solids = bim.make_solids(model)
+            solids = script([f"solids = FacetonWorkbench.bim.make_solids({_py(model)})"],
+                            modules=("FacetonWorkbench.bim",), result="solids")
         except Exception as e:
             report(with_labels(e, model.Document), translate("Facetons", "Convert to solids"))
             return

@@ -195,6 +195,10 @@ class TestModelCommands(GuiCase):
     def test_new_model_then_add_faceton_in_front_of_the_view(self):
         from FacetonWorkbench.objects.common import is_faceton, is_model
         self.run_command("Faceton_NewModel")
+        console = [w for w in FreeCADGui.getMainWindow().findChildren(QtGui.QPlainTextEdit)
+                   if w.objectName() == "Python console"]
+        self.assertTrue(console and "FacetonWorkbench.make.make_model(" in
+                        console[0].toPlainText(), "the command echoes its script (macros)")
         models = [o for o in self.doc.Objects if is_model(o)]
         self.assertEqual(len(models), 1)
         self.assertIn(models[0], FreeCADGui.Selection.getSelection())

@@ -151,6 +151,7 @@ class DeviceController(QtCore.QObject):
         self.frames = []          # (kernel_ms, upload_ms) of recent preview frames
         self.doc_name = None
         self.finished = False
+        self._reported_error = None
 
     # --- connection -----------------------------------------------------------------------
     @property
@@ -187,10 +188,11 @@ class DeviceController(QtCore.QObject):
         self.doc_name = model.Document.Name
         self.stream = PoseStream(src, rate_hz=max(1, pref("RateHz")))
         self.finished = False
+        self._reported_error = None
         self.stream.start()
         b.start(placement_in_front_of_view())
         self.timer.start(max(1, int(1000 / max(1, pref("RateHz")))))
-        message(translate("Facetons", "Facetons: device {url} connected to {model}").format(
+        message(translate("Facetons", "Facetons: driving {model} from {url}").format(
             url=url, model=model.Label))
         self._update_status(force=True)
         return True
@@ -381,6 +383,9 @@ class DeviceController(QtCore.QObject):
             text = translate("Facetons", "Device: {state}").format(state=st.state)
             if st.last_error:
                 text += " - " + st.last_error
+                if st.last_error != self._reported_error:   # once in the report view
+                    self._reported_error = st.last_error
+                    warning(f"Facetons: {st.last_error}")
         if self.recording:
             text += " " + translate("Facetons", "[REC]")
         self._set_status(text)

@@ -948,140 +948,160 @@ class _Graph:
         self.V = V
         pieces = pc.pieces
         npieces = len(pieces)
-        cent = []
-        for p in pieces:
-            cent.append(_centroid([V[i] for i in p[0]]))
-        self.cent = cent
         merge = ctx.merge
         cuts = pc.cuts
-        line_group = pc.line_group
-        # every piece edge by its vertex pair; cut edges (label ("k", k)) listed apart
-        edge_users: Dict[tuple, List[Tuple[int, int]]] = {}
-        cut_rec = []  # (edge key, piece, cut index of the label)
-        for pi, p in enumerate(pieces):
-            ids, labs = p[0], p[1]
-            m = len(ids)
-            for i in range(m):
-                a = ids[i]
-                b = ids[i + 1] if i + 1 < m else ids[0]
-                key = (a, b) if a < b else (b, a)
-                lst = edge_users.get(key)
-                if lst is None:
-                    edge_users[key] = [(pi, i)]
-                else:
-                    lst.append((pi, i))
-                lab = labs[i]
-                if lab[0] == "k":
-                    cut_rec.append((key, pi, lab[1]))
         touch: List[set] = [set() for _ in range(npieces)]
         self.touch = touch
-        self.adj: List[list] = [[] for _ in range(npieces)]
+        adj: List[list] = [[] for _ in range(npieces)]
+        self.adj = adj
+        self.reached = [False] * npieces
+        self.dist = [math.inf] * npieces
+        self._comp = None
+        if not npieces:
+            self.cent = []
+            return
+        # every piece edge as arrays: piece, ends (a -> b as wound), cut label (-1: none)
+        L = np.fromiter((len(p[0]) for p in pieces), dtype=np.int64, count=npieces)
+        E = int(L.sum())
+        ea = np.fromiter((i for p in pieces for i in p[0]), dtype=np.int64, count=E)
+        lk = np.fromiter((l[1] if l[0] == "k" else -1 for p in pieces for l in p[1]),
+                         dtype=np.int64, count=E)
+        starts = np.cumsum(L) - L
+        nxt = np.arange(1, E + 1)
+        nxt[starts + L - 1] = starts
+        eb = ea[nxt]
+        epi = np.repeat(np.arange(npieces), L)
         Vn = np.asarray(V, dtype=float)
+        # centroids, summed vertex by vertex in order (as _centroid does)
+        X = Vn[ea]
+        acc = np.zeros((npieces, 3))
+        last = starts + L - 1
+        for j in range(int(L.max())):
+            valid = (j < L)[:, None]
+            acc = acc + np.where(valid, X[np.minimum(starts + j, last)], 0.0)
+        self.cent = [tuple(c) for c in (acc / L[:, None]).tolist()]
+        fo = np.fromiter((p[3] for p in pieces), dtype=np.int64, count=npieces)
         if cuts:
             UT = np.array([c.ut for c in cuts], dtype=float)
             T0 = np.array([c.t0 for c in cuts], dtype=float)
             T1 = np.array([c.t1 for c in cuts], dtype=float)
 
-        def on_cuts(ea, eb, ek):
-            """Per (edge, cut): overlap length with S_k, and whether the edge lies within
-            S_k (the arithmetic of the scalar version, column by column)."""
-            pa, pb, u = Vn[ea], Vn[eb], UT[ek]
+        def on_cuts(a, b, k):
+            """Per (edge, cut): overlap length with S_k beyond merge, and whether the edge
+            lies within S_k (the scalar arithmetic, column by column)."""
+            pa, pb, u = Vn[a], Vn[b], UT[k]
             ta = pa[:, 0] * u[:, 0] + pa[:, 1] * u[:, 1] + pa[:, 2] * u[:, 2]
             tb = pb[:, 0] * u[:, 0] + pb[:, 1] * u[:, 1] + pb[:, 2] * u[:, 2]
             lo = np.minimum(ta, tb)
             hi = np.maximum(ta, tb)
-            t0, t1 = T0[ek], T1[ek]
+            t0, t1 = T0[k], T1[k]
             ov = np.minimum(hi, t1) - np.maximum(lo, t0)
             return ov > merge, (lo >= t0 - merge) & (hi <= t1 + merge)
 
-        # contacts of original edges with the intersections of their face (G8): every
-        # (original edge of a cut face, cut of that face) pair, tested in one go
-        seam: Dict[tuple, set] = {}
-        r_pi, r_a, r_b, r_nk, r_off = [], [], [], [], []
-        allks = []
-        for fi, ks in pc.face_cuts.items():
-            off = len(allks)
-            allks.extend(ks)
-            nk = len(ks)
-            for pi in pc.face_pieces(fi):
-                ids, labs = pieces[pi][0], pieces[pi][1]
-                m = len(ids)
-                for i in range(m):
-                    if labs[i][0] != "k":  # cut edges are handled below
-                        r_pi.append(pi)
-                        r_a.append(ids[i])
-                        r_b.append(ids[i + 1] if i + 1 < m else ids[0])
-                        r_nk.append(nk)
-                        r_off.append(off)
-        if r_pi:
-            nk = np.array(r_nk, dtype=np.int64)
-            rows = np.repeat(np.arange(len(r_pi)), nk)
-            first = np.cumsum(nk) - nk
-            kk = np.array(allks, dtype=np.int64)[
-                np.arange(len(rows)) - np.repeat(first, nk) + np.repeat(np.array(r_off, dtype=np.int64), nk)]
-            o = np.asarray(pc.other_owner, dtype=np.int64)[kk]
-            n, d = ctx.N[o], ctx.D[o]
-            ea = np.array(r_a, dtype=np.int64)[rows]
-            eb = np.array(r_b, dtype=np.int64)[rows]
-            on = (np.abs(np.einsum("ij,ij->i", Vn[ea], n) - d) <= merge) & \
-                 (np.abs(np.einsum("ij,ij->i", Vn[eb], n) - d) <= merge)
-            sel = np.nonzero(on)[0]
-            if len(sel):
-                ea, eb, kk, rows = ea[sel], eb[sel], kk[sel], rows[sel]
-                over, within = on_cuts(ea, eb, kk)
-                for r, a, b, k, w in zip(rows[over].tolist(), ea[over].tolist(), eb[over].tolist(),
-                                         kk[over].tolist(), within[over].tolist()):
-                    touch[r_pi[r]].add(k)
-                    if w:
-                        seam.setdefault((a, b) if a < b else (b, a), set()).add(k)
-        # cut edges: contacts with every intersection on their line
-        barriers: Dict[tuple, set] = {}
-        if cut_rec:
-            t_key, t_pi, t_k = [], [], []
-            for key, pi, k0 in cut_rec:
-                barriers.setdefault(key, set())
-                for k in line_group[k0]:
-                    t_key.append(key)
-                    t_pi.append(pi)
-                    t_k.append(k)
-            ek = np.array(t_k, dtype=np.int64)
-            ab = np.array(t_key, dtype=np.int64)
-            over, within = on_cuts(ab[:, 0], ab[:, 1], ek)
-            for j in np.nonzero(over)[0].tolist():
-                touch[t_pi[j]].add(t_k[j])
-            for j in np.nonzero(over & within)[0].tolist():
-                barriers[t_key[j]].add(t_k[j])
-        for key, bs in seam.items():
-            s = barriers.get(key)
-            if s is None:
-                barriers[key] = set(bs)
-            else:
-                s |= bs
-        owner = pc.U.owner
-        adj = self.adj
-        for (a, b), users in edge_users.items():
-            if len(users) < 2:
-                continue
-            # an existing edge between two faces of one faceton (a seam left by an earlier
-            # cut) lying within S is a cut through that faceton's surface: a barrier; an
-            # edge within several intersections on one line (one plane, several faces) is
-            # one barrier: closed when the other unit arrived at any of them
-            bs = barriers.get((a, b))
-            barrier = tuple(sorted(bs)) or None if bs is not None else None
-            va, vb = V[a], V[b]
-            mid = (0.5 * (va[0] + vb[0]), 0.5 * (va[1] + vb[1]), 0.5 * (va[2] + vb[2]))
-            for x in range(len(users)):
-                for y in range(x + 1, len(users)):
-                    p, q = users[x][0], users[y][0]
-                    if p == q:
-                        continue
-                    fp, fq = pieces[p][3], pieces[q][3]
-                    bar = barrier if fp == fq or owner[fp] == owner[fq] else None
-                    adj[p].append((q, bar, mid))
-                    adj[q].append((p, bar, mid))
-        self.reached = [False] * npieces
-        self.dist = [math.inf] * npieces
-        self._comp = None
+        nv = len(V)
+        ekey = np.minimum(ea, eb) * nv + np.maximum(ea, eb)
+        barriers: Dict[int, set] = {}
+        if cuts:
+            # contacts of original edges with the intersections of their face (G8): every
+            # (original edge of a cut face, cut of that face) pair, tested in one go
+            nf = len(pc.U.faces)
+            fnk = np.zeros(nf, dtype=np.int64)
+            foff = np.zeros(nf, dtype=np.int64)
+            allks = []
+            for fi, ks in pc.face_cuts.items():
+                fnk[fi] = len(ks)
+                foff[fi] = len(allks)
+                allks.extend(ks)
+            allks = np.array(allks, dtype=np.int64)
+            enk = fnk[fo[epi]]
+            rsel = np.nonzero((lk < 0) & (enk > 0))[0]
+            if len(rsel):
+                nk = enk[rsel]
+                rows = np.repeat(rsel, nk)
+                first = np.cumsum(nk) - nk
+                kk = allks[np.arange(len(rows)) - np.repeat(first, nk) + np.repeat(foff[fo[epi[rsel]]], nk)]
+                o = np.asarray(pc.other_owner, dtype=np.int64)[kk]
+                n, d = ctx.N[o], ctx.D[o]
+                ra, rb = ea[rows], eb[rows]
+                on = (np.abs(np.einsum("ij,ij->i", Vn[ra], n) - d) <= merge) & \
+                     (np.abs(np.einsum("ij,ij->i", Vn[rb], n) - d) <= merge)
+                sel = np.nonzero(on)[0]
+                if len(sel):
+                    rows, kk = rows[sel], kk[sel]
+                    over, within = on_cuts(ra[sel], rb[sel], kk)
+                    rows, kk, within = rows[over], kk[over], within[over]
+                    for pi, k in zip(epi[rows].tolist(), kk.tolist()):
+                        touch[pi].add(k)
+                    # a seam (an edge between two faces of one faceton) within S: a barrier
+                    for key, k in zip(ekey[rows[within]].tolist(), kk[within].tolist()):
+                        s = barriers.get(key)
+                        if s is None:
+                            barriers[key] = {k}
+                        else:
+                            s.add(k)
+            # cut edges: contacts with every intersection on their line
+            csel = np.nonzero(lk >= 0)[0]
+            if len(csel):
+                K = len(cuts)
+                lg = pc.line_group
+                glen = np.fromiter((len(lg[k]) if k in lg else 0 for k in range(K)), dtype=np.int64, count=K)
+                goff = np.cumsum(glen) - glen
+                gflat = np.fromiter((k for j in range(K) for k in lg.get(j, ())), dtype=np.int64,
+                                    count=int(glen.sum()))
+                k0 = lk[csel]
+                nk = glen[k0]
+                rows = np.repeat(csel, nk)
+                first = np.cumsum(nk) - nk
+                kk = gflat[np.arange(len(rows)) - np.repeat(first, nk) + np.repeat(goff[k0], nk)]
+                over, within = on_cuts(ea[rows], eb[rows], kk)
+                for pi, k in zip(epi[rows[over]].tolist(), kk[over].tolist()):
+                    touch[pi].add(k)
+                for key in set(ekey[csel].tolist()):
+                    if key not in barriers:
+                        barriers[key] = set()
+                w = over & within
+                for key, k in zip(ekey[rows[w]].tolist(), kk[w].tolist()):
+                    barriers[key].add(k)
+        # adjacency over shared edges; an edge within several intersections on one line (one
+        # plane, several faces) is one barrier: closed when the other unit arrived at any
+        order = np.argsort(ekey, kind="stable")
+        sk = ekey[order]
+        brk = np.nonzero(np.diff(sk))[0] + 1
+        gs = np.diff(np.concatenate(([0], brk, [E])))
+        gst = np.concatenate(([0], brk))
+        multi = np.nonzero(gs >= 2)[0]
+        if not len(multi):
+            return
+        owner = np.asarray(pc.U.owner, dtype=np.int64)
+        pairs_e = []  # (edge x, edge y) sharing a vertex pair, x before y
+        two = multi[gs[multi] == 2]
+        ex, ey = order[gst[two]], order[gst[two] + 1]
+        more = multi[gs[multi] > 2]
+        if len(more):
+            mx, my = [], []
+            for g in more.tolist():
+                es = order[gst[g]:gst[g] + gs[g]].tolist()
+                for x in range(len(es)):
+                    for y in range(x + 1, len(es)):
+                        mx.append(es[x])
+                        my.append(es[y])
+            ex = np.concatenate([ex, np.array(mx, dtype=np.int64)])
+            ey = np.concatenate([ey, np.array(my, dtype=np.int64)])
+        p, q = epi[ex], epi[ey]
+        keep = p != q
+        ex, p, q = ex[keep], p[keep], q[keep]
+        fp, fq = fo[p], fo[q]
+        same = (fp == fq) | (owner[fp] == owner[fq])
+        a, b = np.minimum(ea[ex], eb[ex]), np.maximum(ea[ex], eb[ex])
+        mids = (0.5 * (Vn[a] + Vn[b])).tolist()
+        bar_of: Dict[int, Optional[tuple]] = {}
+        for key, s in barriers.items():
+            bar_of[key] = tuple(sorted(s)) or None
+        for key, pp, qq, sm, mid in zip(ekey[ex].tolist(), p.tolist(), q.tolist(), same.tolist(), mids):
+            mid = tuple(mid)
+            bar = bar_of.get(key) if sm else None
+            adj[pp].append((qq, bar, mid))
+            adj[qq].append((pp, bar, mid))
 
     @property
     def comp(self) -> List[int]:

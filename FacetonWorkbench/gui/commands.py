@@ -1,11 +1,12 @@
 """The ``Faceton_*`` commands, Draft style: ``GetResources`` / ``IsActive`` / ``Activated``.
 
 Each command that changes the document is one undo step: the ``make.py`` functions open
-their own transaction, and the few edits made here (kernel, ungroup, snapping) are wrapped in
-:func:`step`. A running device gesture is committed first (``controller().settle()``), so a
-command never merges into a drag. Errors from the document layer (an open model asked for
-solids, a bad file) are reported in the report view and in a message box, never raised into
-Qt.
+their own transaction, and the few edits made here (set kernel, ungroup) are wrapped in
+:func:`step`. The scripting calls go through the Python console (:func:`script`), so they are
+echoed and recorded in macros, as Draft's are. A running device gesture is committed first
+(``controller().settle()``), so a command never merges into a drag. Errors from the document
+layer (an open model asked for solids, a bad file) are reported in the report view and in a
+message box, never raised into Qt.
 """
 
 from __future__ import annotations
@@ -29,11 +30,6 @@ FILE_FILTER_SESSION = "Faceton session (*.jsonl)"
 
 def _doc():
     return FreeCAD.ActiveDocument
-
-
-def _models(doc=None):
-    doc = doc or _doc()
-    return [o for o in doc.Objects if is_model(o)] if doc else []
 
 
 def current_model():
@@ -66,7 +62,9 @@ def step(name: str, doc=None):
 
 
 def report(exc: Exception, title: str):
-    """Say what went wrong, once, in the report view and a (non-blocking in tests) box."""
+    """Say what went wrong, once: the report view and a message box (the box is left out
+    when ``FACETON_GUI_NO_DIALOGS`` is set, as by the GUI test runner, so that an
+    unexpected error fails a test instead of waiting for a click)."""
     text = f"{title}: {exc}"
     error("Facetons: " + text)
     if os.environ.get("FACETON_GUI_NO_DIALOGS"):

@@ -683,10 +683,23 @@ class _Pieces:
             groups: Dict[int, List[int]] = defaultdict(list)
             for k in ks:
                 groups[self.pk[k]].append(k)
+            # the cut edges of the face's pieces by cut, in piece and edge order
+            on_cut: Dict[int, list] = defaultdict(list)
+            r = 0
+            for pi in by_face[fi]:
+                for i, lab in enumerate(pieces[pi][1]):
+                    if lab[0] == "k":
+                        on_cut[lab[1]].append((r, pi, i))
+                        r += 1
             for g in groups.values():
                 for k in g:
                     self.line_group[k] = g
-                self._mark_ends(fi, g, by_face)
+                if len(g) == 1:
+                    edges = on_cut.get(g[0], ())
+                else:
+                    edges = sorted(e for k in g for e in on_cut.get(k, ()))
+                if edges:
+                    self._mark_ends(g, edges)
         self.by_face = by_face
         self._insert_breaks()
 
@@ -791,43 +804,43 @@ class _Pieces:
             sides.append((o_ids, o_labs, o_src))
         return sides[0], sides[1]
 
-    def _mark_ends(self, fi, g, by_face):
+    def _mark_ends(self, g, edges):
         """Put a vertex on the cut edges at every end of the intersections in ``g`` (one
-        line), so that each piece edge on the line lies within one S or outside all."""
+        line), so that each piece edge on the line lies within one S or outside all.
+        ``edges``: the (order, piece, edge index) of the cut edges of ``g``, in order."""
         merge = self.ctx.merge
-        u = self.cuts[g[0]].ut
+        u0, u1, u2 = self.cuts[g[0]].ut
         ends = sorted(t for k in g for t in (self.cuts[k].t0, self.cuts[k].t1))
         uniq = []
         for t in ends:
             if not uniq or t - uniq[-1] > merge:
                 uniq.append(t)
-        labels = {("k", k) for k in g}
-        for pi in by_face[fi]:
-            ids, labs = self.pieces[pi][0], self.pieces[pi][1]
-            m = len(ids)
-            for i in range(m):
-                lab = labs[i]
-                if lab not in labels:
-                    continue
-                pa, pb = self.V[ids[i]], self.V[ids[(i + 1) % m]]
-                ta, tb = _dot(pa, u), _dot(pb, u)
-                lo, hi = (ta, tb) if ta < tb else (tb, ta)
-                for t in uniq:
-                    if lo + merge < t < hi - merge:
-                        key = (lab, "end", int(round(t / merge)))
-                        if key in self.cache:
-                            continue
-                        # a vertex already made on this line there (by a crossing cut) is
-                        # inserted into this edge by _insert_breaks
-                        if any(abs(_dot(self.V[x], u) - t) <= merge for x in self.breaks.get(lab, ())):
-                            continue
-                        w = (t - ta) / (tb - ta)
-                        x = (pa[0] + (pb[0] - pa[0]) * w, pa[1] + (pb[1] - pa[1]) * w,
-                             pa[2] + (pb[2] - pa[2]) * w)
-                        vid = len(self.V)
-                        self.V.append(x)
-                        self.cache[key] = vid
-                        self.breaks[lab].append(vid)
+        V, pieces, cache, breaks = self.V, self.pieces, self.cache, self.breaks
+        for _, pi, i in edges:
+            ids, labs = pieces[pi][0], pieces[pi][1]
+            lab = labs[i]
+            pa = V[ids[i]]
+            pb = V[ids[i + 1] if i + 1 < len(ids) else ids[0]]
+            ta = pa[0] * u0 + pa[1] * u1 + pa[2] * u2
+            tb = pb[0] * u0 + pb[1] * u1 + pb[2] * u2
+            lo, hi = (ta, tb) if ta < tb else (tb, ta)
+            for t in uniq:
+                if lo + merge < t < hi - merge:
+                    key = (lab, "end", int(round(t / merge)))
+                    if key in cache:
+                        continue
+                    # a vertex already made on this line there (by a crossing cut) is
+                    # inserted into this edge by _insert_breaks
+                    br = breaks.get(lab, ())
+                    if any(abs(V[x][0] * u0 + V[x][1] * u1 + V[x][2] * u2 - t) <= merge for x in br):
+                        continue
+                    w = (t - ta) / (tb - ta)
+                    x = (pa[0] + (pb[0] - pa[0]) * w, pa[1] + (pb[1] - pa[1]) * w,
+                         pa[2] + (pb[2] - pa[2]) * w)
+                    vid = len(V)
+                    V.append(x)
+                    cache[key] = vid
+                    breaks[lab].append(vid)
 
     def _direction(self, lab):
         if lab[0] == "e":

@@ -250,6 +250,9 @@ class Binding:
         self.on_state = on_state
         self.on_gesture = on_gesture
         self.grab_radius = float(grab_radius)   # 0: no limit
+        #: False for tools that only grab (the mouse's push/pull): no active disk is made
+        #: or followed
+        self.follows = True
         self.state = IDLE
         self.target = None          # object being moved (active faceton, faceton or group)
         self.last_device: Optional[Pose] = None
@@ -349,10 +352,19 @@ class Binding:
         self._follow(nxt)
         return active
 
-    def grab(self):
-        """Attach the placed faceton (or group kernel) nearest the active disk to the device."""
+    def grab(self, target=None):
+        """Attach the placed faceton (or group kernel) nearest the active disk to the device;
+        or ``target`` (a faceton or group of the model: what a mouse picked), grabbed by what
+        moves it (:func:`handle_of`)."""
         if self.state == GRABBING:
             return self.target
+        if target is not None:
+            best = handle_of(target, self.model) if is_faceton(target) else target
+            self._end_gesture()
+            self._open("Grab " + best.Label)
+            self._drive(best, grab=True)
+            self._set_state(GRABBING)
+            return best
         pointer = self._pointer()
         best, best_d = None, None
         active = self.target if self.state in (FOLLOWING, PAUSED) else None
@@ -379,7 +391,7 @@ class Binding:
         if self.state != GRABBING:
             return
         self._end_gesture()
-        active = active_faceton(self.model)
+        active = active_faceton(self.model) if self.follows else None
         if active is not None:
             self._follow(active)
             if self._clutch is None and self.last_device is not None:

@@ -224,6 +224,20 @@ class PlaceActive(_Command):
         ctl._drop_preview()
 
 
+class PushPull(_Command):
+    name = "Faceton_PushPull"
+    menu = QT_TRANSLATE_NOOP("Faceton_PushPull", "Push / pull")
+    tip = QT_TRANSLATE_NOOP("Faceton_PushPull", "Drag a faceton along its normal with the "
+                            "mouse (left button); the shells follow, Esc ends the tool")
+
+    def IsActive(self):
+        return FreeCADGui.ActiveDocument is not None and current_model() is not None
+
+    def Activated(self):
+        from . import pushpull
+        pushpull.arm()
+
+
 def _make_preset_command(kind, suffix, menu, tip):
     class AddPreset(_Command):
         name = "Faceton_Add" + suffix
@@ -567,11 +581,11 @@ class Preferences(_Command):
         FreeCADGui.showPreferences("Facetons", 0)
 
 
-ALL = [NewModel, AddFaceton, PlaceActive, *PRESET_COMMANDS, EditPreset, GroupSelection,
+ALL = [NewModel, AddFaceton, PlaceActive, PushPull, *PRESET_COMMANDS, EditPreset, GroupSelection,
        SetKernel, Ungroup, ToSolids, ExportIFC, ConnectDevice, DisconnectDevice,
        RecordSession, ReplaySession, ToggleSnap, Preferences]
 
-MODEL_TOOLS = ["Faceton_NewModel", "Faceton_AddFaceton", "Faceton_Place"]
+MODEL_TOOLS = ["Faceton_NewModel", "Faceton_AddFaceton", "Faceton_Place", "Faceton_PushPull"]
 PRESET_TOOLS = [c.name for c in PRESET_COMMANDS] + ["Faceton_EditPreset"]
 GROUP_TOOLS = ["Faceton_Group", "Faceton_SetKernel", "Faceton_Ungroup"]
 RESULT_TOOLS = ["Faceton_ToSolids", "Faceton_ExportIFC"]

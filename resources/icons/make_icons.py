@@ -39,6 +39,9 @@ ICONS = {
     "Faceton_AddFaceton": disk(28, 38, 20, 10, YELLOW) + plus(),
     "Faceton_Place": disk(32, 46, 22, 11, GRAY, False) + disk(32, 26, 16, 8, YELLOW)
     + f'<path d="M32,36 v8" stroke="{INK}" stroke-width="3" stroke-dasharray="2,2"/>',
+    "Faceton_PushPull": wall("10,22 38,14 38,50 10,58", "#c2c4c8")
+    + f'<path d="M46,40 v-26 M40,20 l6,-8 6,8 M46,44 v12 M40,50 l6,8 6,-8" stroke="{INK}" '
+    f'stroke-width="3" fill="none"/>' + disk(24, 36, 9, 12, YELLOW, False),
     "Faceton_AddDual": wall("8,20 30,30 30,58 8,48") + wall("30,30 56,20 56,48 30,58", "#c2c4c8") + plus(50, 12),
     "Faceton_AddTripleBeam": wall("6,14 22,22 22,54 6,46") + wall("42,22 58,14 58,46 42,54", "#c2c4c8")
     + wall("6,14 22,22 42,22 58,14 42,8 22,8", "#d9dadc") + plus(32, 48),

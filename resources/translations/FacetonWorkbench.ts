@@ -30,12 +30,12 @@
 <context>
     <name>Faceton_AddFaceton</name>
     <message>
-        <location filename="../../FacetonWorkbench/gui/commands.py" line="138"/>
+        <location filename="../../FacetonWorkbench/gui/commands.py" line="175"/>
         <source>Add faceton</source>
         <translation type="unfinished"></translation>
     </message>
     <message>
-        <location filename="../../FacetonWorkbench/gui/commands.py" line="139"/>
+        <location filename="../../FacetonWorkbench/gui/commands.py" line="176"/>
         <source>Adds a faceton in front of the view, facing you (or at the device pose when a device is connected)</source>
         <translation type="unfinished"></translation>
     </message>
@@ -82,12 +82,12 @@
 <context>
     <name>Faceton_ConnectDevice</name>
     <message>
-        <location filename="../../FacetonWorkbench/gui/commands.py" line="420"/>
+        <location filename="../../FacetonWorkbench/gui/commands.py" line="476"/>
         <source>Connect device</source>
         <translation type="unfinished"></translation>
     </message>
     <message>
-        <location filename="../../FacetonWorkbench/gui/commands.py" line="421"/>
+        <location filename="../../FacetonWorkbench/gui/commands.py" line="477"/>
         <source>Connects the 6-DoF device of the preferences: the active faceton follows it</source>
         <translation type="unfinished"></translation>
     </message>
@@ -95,12 +95,12 @@
 <context>
     <name>Faceton_DisconnectDevice</name>
     <message>
-        <location filename="../../FacetonWorkbench/gui/commands.py" line="435"/>
+        <location filename="../../FacetonWorkbench/gui/commands.py" line="491"/>
         <source>Disconnect device</source>
         <translation type="unfinished"></translation>
     </message>
     <message>
-        <location filename="../../FacetonWorkbench/gui/commands.py" line="436"/>
+        <location filename="../../FacetonWorkbench/gui/commands.py" line="492"/>
         <source>Stops the device; the current gesture is committed</source>
         <translation type="unfinished"></translation>
     </message>
@@ -108,12 +108,12 @@
 <context>
     <name>Faceton_EditPreset</name>
     <message>
-        <location filename="../../FacetonWorkbench/gui/commands.py" line="234"/>
+        <location filename="../../FacetonWorkbench/gui/commands.py" line="289"/>
         <source>Edit group parameters</source>
         <translation type="unfinished"></translation>
     </message>
     <message>
-        <location filename="../../FacetonWorkbench/gui/commands.py" line="235"/>
+        <location filename="../../FacetonWorkbench/gui/commands.py" line="290"/>
         <source>Edits scale, radius and segments of the selected predefined group, with live preview</source>
         <translation type="unfinished"></translation>
     </message>
@@ -121,12 +121,12 @@
 <context>
     <name>Faceton_ExportIFC</name>
     <message>
-        <location filename="../../FacetonWorkbench/gui/commands.py" line="384"/>
+        <location filename="../../FacetonWorkbench/gui/commands.py" line="440"/>
         <source>Export IFC...</source>
         <translation type="unfinished"></translation>
     </message>
     <message>
-        <location filename="../../FacetonWorkbench/gui/commands.py" line="385"/>
+        <location filename="../../FacetonWorkbench/gui/commands.py" line="441"/>
         <source>Converts the model to BIM objects (site, building, storey, components) and writes an IFC file</source>
         <translation type="unfinished"></translation>
     </message>
@@ -134,12 +134,12 @@
 <context>
     <name>Faceton_Group</name>
     <message>
-        <location filename="../../FacetonWorkbench/gui/commands.py" line="252"/>
+        <location filename="../../FacetonWorkbench/gui/commands.py" line="307"/>
         <source>Group selection</source>
         <translation type="unfinished"></translation>
     </message>
     <message>
-        <location filename="../../FacetonWorkbench/gui/commands.py" line="253"/>
+        <location filename="../../FacetonWorkbench/gui/commands.py" line="308"/>
         <source>Groups the selected facetons and groups; the first selected faceton is the kernel, the group's handle</source>
         <translation type="unfinished"></translation>
     </message>
@@ -147,12 +147,12 @@
 <context>
     <name>Faceton_NewModel</name>
     <message>
-        <location filename="../../FacetonWorkbench/gui/commands.py" line="119"/>
+        <location filename="../../FacetonWorkbench/gui/commands.py" line="153"/>
         <source>New faceton model</source>
         <translation type="unfinished"></translation>
     </message>
     <message>
-        <location filename="../../FacetonWorkbench/gui/commands.py" line="120"/>
+        <location filename="../../FacetonWorkbench/gui/commands.py" line="154"/>
         <source>Creates a building: the root of a faceton tree, whose shape is the bounded shell of its facetons</source>
         <translation type="unfinished"></translation>
     </message>
@@ -160,12 +160,12 @@
 <context>
     <name>Faceton_Place</name>
     <message>
-        <location filename="../../FacetonWorkbench/gui/commands.py" line="167"/>
+        <location filename="../../FacetonWorkbench/gui/commands.py" line="207"/>
         <source>Place active faceton</source>
         <translation type="unfinished"></translation>
     </message>
     <message>
-        <location filename="../../FacetonWorkbench/gui/commands.py" line="168"/>
+        <location filename="../../FacetonWorkbench/gui/commands.py" line="208"/>
         <source>Places the faceton the device is carrying (the yellow disk); a new one is attached to the device</source>
         <translation type="unfinished"></translation>
     </message>
@@ -173,25 +173,38 @@
 <context>
     <name>Faceton_Preferences</name>
     <message>
-        <location filename="../../FacetonWorkbench/gui/commands.py" line="518"/>
+        <location filename="../../FacetonWorkbench/gui/commands.py" line="574"/>
         <source>Preferences...</source>
         <translation type="unfinished"></translation>
     </message>
     <message>
-        <location filename="../../FacetonWorkbench/gui/commands.py" line="519"/>
+        <location filename="../../FacetonWorkbench/gui/commands.py" line="575"/>
         <source>Device, snapping and scene settings</source>
+        <translation type="unfinished"></translation>
+    </message>
+</context>
+<context>
+    <name>Faceton_PushPull</name>
+    <message>
+        <location filename="../../FacetonWorkbench/gui/commands.py" line="229"/>
+        <source>Push / pull</source>
+        <translation type="unfinished"></translation>
+    </message>
+    <message>
+        <location filename="../../FacetonWorkbench/gui/commands.py" line="230"/>
+        <source>Drag a faceton along its normal with the mouse (left button); the shells follow, Esc ends the tool</source>
         <translation type="unfinished"></translation>
     </message>
 </context>
 <context>
     <name>Faceton_RecordSession</name>
     <message>
-        <location filename="../../FacetonWorkbench/gui/commands.py" line="450"/>
+        <location filename="../../FacetonWorkbench/gui/commands.py" line="506"/>
         <source>Record device session...</source>
         <translation type="unfinished"></translation>
     </message>
     <message>
-        <location filename="../../FacetonWorkbench/gui/commands.py" line="451"/>
+        <location filename="../../FacetonWorkbench/gui/commands.py" line="507"/>
         <source>Records the connected device to a session file; run again to stop</source>
         <translation type="unfinished"></translation>
     </message>
@@ -199,12 +212,12 @@
 <context>
     <name>Faceton_ReplaySession</name>
     <message>
-        <location filename="../../FacetonWorkbench/gui/commands.py" line="472"/>
+        <location filename="../../FacetonWorkbench/gui/commands.py" line="528"/>
         <source>Replay device session...</source>
         <translation type="unfinished"></translation>
     </message>
     <message>
-        <location filename="../../FacetonWorkbench/gui/commands.py" line="473"/>
+        <location filename="../../FacetonWorkbench/gui/commands.py" line="529"/>
         <source>Drives the model with a recorded session, as if the device were there</source>
         <translation type="unfinished"></translation>
     </message>
@@ -212,12 +225,12 @@
 <context>
     <name>Faceton_SetKernel</name>
     <message>
-        <location filename="../../FacetonWorkbench/gui/commands.py" line="284"/>
+        <location filename="../../FacetonWorkbench/gui/commands.py" line="340"/>
         <source>Set kernel</source>
         <translation type="unfinished"></translation>
     </message>
     <message>
-        <location filename="../../FacetonWorkbench/gui/commands.py" line="285"/>
+        <location filename="../../FacetonWorkbench/gui/commands.py" line="341"/>
         <source>Makes the selected faceton the kernel (the handle) of its group</source>
         <translation type="unfinished"></translation>
     </message>
@@ -225,12 +238,12 @@
 <context>
     <name>Faceton_ToSolids</name>
     <message>
-        <location filename="../../FacetonWorkbench/gui/commands.py" line="360"/>
+        <location filename="../../FacetonWorkbench/gui/commands.py" line="416"/>
         <source>Convert to solids</source>
         <translation type="unfinished"></translation>
     </message>
     <message>
-        <location filename="../../FacetonWorkbench/gui/commands.py" line="361"/>
+        <location filename="../../FacetonWorkbench/gui/commands.py" line="417"/>
         <source>Makes one solid per closed shell of the model; an open model names the facetons with open edges</source>
         <translation type="unfinished"></translation>
     </message>
@@ -238,12 +251,12 @@
 <context>
     <name>Faceton_ToggleSnap</name>
     <message>
-        <location filename="../../FacetonWorkbench/gui/commands.py" line="492"/>
+        <location filename="../../FacetonWorkbench/gui/commands.py" line="548"/>
         <source>Snapping</source>
         <translation type="unfinished"></translation>
     </message>
     <message>
-        <location filename="../../FacetonWorkbench/gui/commands.py" line="493"/>
+        <location filename="../../FacetonWorkbench/gui/commands.py" line="549"/>
         <source>Snaps driven facetons: angle steps, grid, and coplanar with a nearby faceton (see the preferences)</source>
         <translation type="unfinished"></translation>
     </message>
@@ -251,12 +264,12 @@
 <context>
     <name>Faceton_Ungroup</name>
     <message>
-        <location filename="../../FacetonWorkbench/gui/commands.py" line="308"/>
+        <location filename="../../FacetonWorkbench/gui/commands.py" line="364"/>
         <source>Ungroup</source>
         <translation type="unfinished"></translation>
     </message>
     <message>
-        <location filename="../../FacetonWorkbench/gui/commands.py" line="309"/>
+        <location filename="../../FacetonWorkbench/gui/commands.py" line="365"/>
         <source>Dissolves the selected group: its members move to the group's parent, where they are now</source>
         <translation type="unfinished"></translation>
     </message>
@@ -264,168 +277,188 @@
 <context>
     <name>Facetons</name>
     <message>
-        <location filename="../../FacetonWorkbench/gui/commands.py" line="74"/>
+        <location filename="../../FacetonWorkbench/gui/commands.py" line="72"/>
         <source>Facetons</source>
         <translation type="unfinished"></translation>
     </message>
     <message>
-        <location filename="../../FacetonWorkbench/gui/commands.py" line="149"/>
+        <location filename="../../FacetonWorkbench/gui/commands.py" line="106"/>
+        <source>the model is not closed: {n} open edge(s) on {facetons}; move or add facetons so that these faces are bounded on every side</source>
+        <translation type="unfinished"></translation>
+    </message>
+    <message>
+        <location filename="../../FacetonWorkbench/gui/commands.py" line="185"/>
         <source>make a faceton model first</source>
         <translation type="unfinished"></translation>
     </message>
     <message>
-        <location filename="../../FacetonWorkbench/gui/commands.py" line="150"/>
+        <location filename="../../FacetonWorkbench/gui/commands.py" line="186"/>
         <source>Add faceton</source>
         <translation type="unfinished"></translation>
     </message>
     <message>
-        <location filename="../../FacetonWorkbench/gui/commands.py" line="183"/>
+        <location filename="../../FacetonWorkbench/gui/commands.py" line="223"/>
         <source>Place</source>
         <translation type="unfinished"></translation>
     </message>
     <message>
-        <location filename="../../FacetonWorkbench/gui/commands.py" line="270"/>
+        <location filename="../../FacetonWorkbench/gui/commands.py" line="327"/>
         <source>Group</source>
         <translation type="unfinished"></translation>
     </message>
     <message>
-        <location filename="../../FacetonWorkbench/gui/commands.py" line="329"/>
+        <location filename="../../FacetonWorkbench/gui/commands.py" line="385"/>
         <source>Ungroup</source>
         <translation type="unfinished"></translation>
     </message>
     <message>
-        <location filename="../../FacetonWorkbench/gui/commands.py" line="375"/>
+        <location filename="../../FacetonWorkbench/gui/commands.py" line="431"/>
         <source>Convert to solids</source>
         <translation type="unfinished"></translation>
     </message>
     <message>
-        <location filename="../../FacetonWorkbench/gui/commands.py" line="378"/>
+        <location filename="../../FacetonWorkbench/gui/commands.py" line="434"/>
         <source>Facetons: {n} solid(s), {v:.3f} m³</source>
         <translation type="unfinished"></translation>
     </message>
     <message>
-        <location filename="../../FacetonWorkbench/gui/commands.py" line="394"/>
+        <location filename="../../FacetonWorkbench/gui/commands.py" line="450"/>
         <source>Export IFC</source>
         <translation type="unfinished"></translation>
     </message>
     <message>
-        <location filename="../../FacetonWorkbench/gui/commands.py" line="412"/>
+        <location filename="../../FacetonWorkbench/gui/commands.py" line="468"/>
         <source>Facetons: wrote {path}</source>
         <translation type="unfinished"></translation>
     </message>
     <message>
-        <location filename="../../FacetonWorkbench/gui/commands.py" line="464"/>
+        <location filename="../../FacetonWorkbench/gui/commands.py" line="520"/>
         <source>Record session</source>
         <translation type="unfinished"></translation>
     </message>
     <message>
-        <location filename="../../FacetonWorkbench/gui/commands.py" line="482"/>
+        <location filename="../../FacetonWorkbench/gui/commands.py" line="538"/>
         <source>Replay session</source>
         <translation type="unfinished"></translation>
     </message>
     <message>
-        <location filename="../../FacetonWorkbench/gui/commands.py" line="511"/>
+        <location filename="../../FacetonWorkbench/gui/commands.py" line="567"/>
         <source>Facetons: snapping {state}</source>
         <translation type="unfinished"></translation>
     </message>
     <message>
-        <location filename="../../FacetonWorkbench/gui/commands.py" line="512"/>
+        <location filename="../../FacetonWorkbench/gui/commands.py" line="568"/>
         <source>on</source>
         <translation type="unfinished"></translation>
     </message>
     <message>
-        <location filename="../../FacetonWorkbench/gui/commands.py" line="512"/>
+        <location filename="../../FacetonWorkbench/gui/commands.py" line="568"/>
         <source>off</source>
         <translation type="unfinished"></translation>
     </message>
     <message>
-        <location filename="../../FacetonWorkbench/gui/device.py" line="124"/>
-        <source>Device: not connected</source>
-        <translation type="unfinished"></translation>
-    </message>
-    <message>
-        <location filename="../../FacetonWorkbench/gui/device.py" line="141"/>
-        <source>Facetons: no faceton model to drive. Make one with 'New faceton model' (or select one) and connect again.</source>
-        <translation type="unfinished"></translation>
-    </message>
-    <message>
-        <location filename="../../FacetonWorkbench/gui/device.py" line="148"/>
-        <source>Facetons: cannot open device {url}: {err}</source>
+        <location filename="../../FacetonWorkbench/gui/device.py" line="92"/>
+        <source>Facetons: restored the SpaceMouse camera settings that an earlier session had paused</source>
         <translation type="unfinished"></translation>
     </message>
     <message>
         <location filename="../../FacetonWorkbench/gui/device.py" line="150"/>
+        <source>Device: not connected</source>
+        <translation type="unfinished"></translation>
+    </message>
+    <message>
+        <location filename="../../FacetonWorkbench/gui/device.py" line="169"/>
+        <source>Facetons: no faceton model to drive. Make one with 'New faceton model' (or select one) and connect again.</source>
+        <translation type="unfinished"></translation>
+    </message>
+    <message>
+        <location filename="../../FacetonWorkbench/gui/device.py" line="176"/>
+        <source>Facetons: cannot open device {url}: {err}</source>
+        <translation type="unfinished"></translation>
+    </message>
+    <message>
+        <location filename="../../FacetonWorkbench/gui/device.py" line="178"/>
         <source>Device: error</source>
         <translation type="unfinished"></translation>
     </message>
     <message>
-        <location filename="../../FacetonWorkbench/gui/device.py" line="165"/>
-        <source>Facetons: device {url} connected to {model}</source>
+        <location filename="../../FacetonWorkbench/gui/device.py" line="195"/>
+        <source>Facetons: driving {model} from {url}</source>
         <translation type="unfinished"></translation>
     </message>
     <message>
-        <location filename="../../FacetonWorkbench/gui/device.py" line="188"/>
+        <location filename="../../FacetonWorkbench/gui/device.py" line="220"/>
         <source>Facetons: the device thread did not stop in time</source>
         <translation type="unfinished"></translation>
     </message>
     <message>
-        <location filename="../../FacetonWorkbench/gui/device.py" line="201"/>
+        <location filename="../../FacetonWorkbench/gui/device.py" line="233"/>
         <source>Facetons: connect a device before recording</source>
         <translation type="unfinished"></translation>
     </message>
     <message>
-        <location filename="../../FacetonWorkbench/gui/device.py" line="207"/>
+        <location filename="../../FacetonWorkbench/gui/device.py" line="239"/>
         <source>Facetons: cannot record to {path}: {err}</source>
         <translation type="unfinished"></translation>
     </message>
     <message>
-        <location filename="../../FacetonWorkbench/gui/device.py" line="210"/>
+        <location filename="../../FacetonWorkbench/gui/device.py" line="242"/>
         <source>Facetons: recording the device to {path}</source>
         <translation type="unfinished"></translation>
     </message>
     <message>
-        <location filename="../../FacetonWorkbench/gui/device.py" line="218"/>
+        <location filename="../../FacetonWorkbench/gui/device.py" line="250"/>
         <source>Facetons: recorded {n} records to {path}</source>
         <translation type="unfinished"></translation>
     </message>
     <message>
-        <location filename="../../FacetonWorkbench/gui/device.py" line="256"/>
+        <location filename="../../FacetonWorkbench/gui/device.py" line="269"/>
+        <source>Facetons: the document was closed; the device is disconnected</source>
+        <translation type="unfinished"></translation>
+    </message>
+    <message>
+        <location filename="../../FacetonWorkbench/gui/device.py" line="297"/>
         <source>Facetons: the replayed session ended</source>
         <translation type="unfinished"></translation>
     </message>
     <message>
-        <location filename="../../FacetonWorkbench/gui/device.py" line="333"/>
+        <location filename="../../FacetonWorkbench/gui/device.py" line="374"/>
         <source>following</source>
         <translation type="unfinished"></translation>
     </message>
     <message>
-        <location filename="../../FacetonWorkbench/gui/device.py" line="334"/>
+        <location filename="../../FacetonWorkbench/gui/device.py" line="375"/>
         <source>grabbing</source>
         <translation type="unfinished"></translation>
     </message>
     <message>
-        <location filename="../../FacetonWorkbench/gui/device.py" line="335"/>
+        <location filename="../../FacetonWorkbench/gui/device.py" line="376"/>
         <source>paused</source>
         <translation type="unfinished"></translation>
     </message>
     <message>
-        <location filename="../../FacetonWorkbench/gui/device.py" line="336"/>
+        <location filename="../../FacetonWorkbench/gui/device.py" line="377"/>
         <source>idle</source>
         <translation type="unfinished"></translation>
     </message>
     <message>
-        <location filename="../../FacetonWorkbench/gui/device.py" line="339"/>
+        <location filename="../../FacetonWorkbench/gui/device.py" line="380"/>
         <source>Device: {state}, {hz:.0f} Hz, {what}</source>
         <translation type="unfinished"></translation>
     </message>
     <message>
-        <location filename="../../FacetonWorkbench/gui/device.py" line="342"/>
+        <location filename="../../FacetonWorkbench/gui/device.py" line="383"/>
         <source>Device: {state}</source>
         <translation type="unfinished"></translation>
     </message>
     <message>
-        <location filename="../../FacetonWorkbench/gui/device.py" line="346"/>
+        <location filename="../../FacetonWorkbench/gui/device.py" line="390"/>
         <source>[REC]</source>
+        <translation type="unfinished"></translation>
+    </message>
+    <message>
+        <location filename="../../FacetonWorkbench/gui/pushpull.py" line="50"/>
+        <source>Facetons: push/pull: drag a faceton with the left button (Esc to stop)</source>
         <translation type="unfinished"></translation>
     </message>
     <message>
@@ -469,7 +502,7 @@
         <translation type="unfinished"></translation>
     </message>
     <message>
-        <location filename="../../FacetonWorkbench/gui/workbench.py" line="65"/>
+        <location filename="../../FacetonWorkbench/gui/workbench.py" line="67"/>
         <source>Faceton device status</source>
         <translation type="unfinished"></translation>
     </message>

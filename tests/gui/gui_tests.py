@@ -714,3 +714,57 @@ class TestSpaceMouse(GuiCase):
         nxt = ctl.binding.target
         self.assertIsNot(nxt, start)
         self.assertEqual(nxt.State, "Active")
+
+
+def send_mouse(widget, kind, pos, button=QtCore.Qt.LeftButton, buttons=QtCore.Qt.LeftButton):
+    """A real Qt mouse event into ``widget`` (what QTest would send; no QtTest here)."""
+    ev = QtGui.QMouseEvent(kind, QtCore.QPointF(pos), button, buttons, QtCore.Qt.NoModifier)
+    QtGui.QApplication.sendEvent(widget, ev)
+
+
+def send_key(widget, key):
+    for kind in (QtCore.QEvent.KeyPress, QtCore.QEvent.KeyRelease):
+        QtGui.QApplication.sendEvent(widget, QtGui.QKeyEvent(kind, key, QtCore.Qt.NoModifier))
+
+
+class TestPushPull(GuiCase):
+    def test_mouse_pushes_the_roof_up_in_one_undo_step(self):
+        from FacetonWorkbench.gui import pushpull
+        model, f = self.box(roof=True)
+        view = FreeCADGui.ActiveDocument.ActiveView
+        view.viewIsometric()
+        view.fitAll()
+        process(0.2)
+        self.run_command("Faceton_PushPull")
+        tool = pushpull.current()
+        self.assertFalse(tool.done)
+        roof = f["roof"]
+        widget = view.graphicsView().viewport()
+        x, y = view.getPointOnScreen(roof.getGlobalPlacement().Base)
+        h = widget.height()
+        start = QtCore.QPoint(int(x), int(h - y))             # Coin counts y from the bottom
+        undo = len(self.doc.UndoNames)
+        z0, vol0 = roof.Placement.Base.z, model.Volume
+        E = QtCore.QEvent
+        send_mouse(widget, E.MouseButtonPress, start)
+        process(0.1)
+        self.assertIsNotNone(tool.binding, "the press on the roof's disk grabbed it")
+        for i in range(1, 11):
+            send_mouse(widget, E.MouseMove, QtCore.QPoint(start.x(), start.y() - 8 * i),
+                       button=QtCore.Qt.NoButton)
+            process(0.03)
+        self.assertIsNotNone(tool.preview, "the drag is previewed from the kernel")
+        send_mouse(widget, E.MouseButtonRelease, QtCore.QPoint(start.x(), start.y() - 80),
+                   buttons=QtCore.Qt.NoButton)
+        process(0.2)
+        self.assertIsNone(tool.binding)
+        self.assertGreater(roof.Placement.Base.z, z0 + 100.0, "mouse up: roof up")
+        self.assertGreater(model.Volume, vol0)
+        self.assertTrue(model.Closed)
+        self.assertEqual(len(self.doc.UndoNames), undo + 1)
+        self.assertTrue(self.doc.UndoNames[0].startswith("Grab"))
+        send_key(widget, QtCore.Qt.Key_Escape)
+        process(0.1)
+        self.assertTrue(tool.done)
+        self.doc.undo()
+        self.assertAlmostEqual(roof.Placement.Base.z, z0)

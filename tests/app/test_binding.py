@@ -175,6 +175,21 @@ class TestBindingGestures(BindingCase):
         self.assertTrue(self.f["south"].getGlobalPlacement().Base.isEqual(
             FreeCAD.Vector(2000, 0, 1750), 1e-6))
 
+    def test_grab_a_given_member_moves_its_group(self):
+        g = make.make_group([self.f["west"], self.f["south"]], kernel=self.f["west"],
+                            parent=self.model)
+        self.doc.recompute()
+        b = binding.Binding(self.model)
+        b.follows = False
+        b.last_device = Pose((0, 0, 0))
+        self.assertIs(b.grab(self.f["south"]), g, "a member is grabbed by its group")
+        b.feed(Pose((0, -250, 0)))
+        b.release()
+        self.assertEqual(b.state, binding.IDLE)
+        self.assertIsNone(binding.active_faceton(self.model), "no disk made by a grab tool")
+        self.assertTrue(self.f["west"].getGlobalPlacement().Base.isEqual(
+            FreeCAD.Vector(0, 1250, 1250), 1e-6))
+
     def test_place_without_active_is_a_clear_error(self):
         b = binding.Binding(self.model)
         with self.assertRaises(binding.BindingError):

@@ -851,40 +851,45 @@ class _Pieces:
     def _insert_breaks(self):
         """Make the pieces conforming: every vertex made on a line (an original edge or a
         cut) is inserted into every piece edge on that line that holds it strictly inside."""
-        if not self.breaks:
+        breaks = self.breaks
+        if not breaks:
             return
-        dirs = {lab: tuple(np.asarray(self._direction(lab), float).tolist()) for lab in self.breaks}
+        V = self.V
+        merge = self.ctx.merge
+        info = {}  # per line: direction, tolerance, (position, vertex) of its vertices
+        for lab, br in breaks.items():
+            u = tuple(np.asarray(self._direction(lab), float).tolist())
+            u0, u1, u2 = u
+            info[lab] = (u, merge * _norm(u),
+                         [(V[x][0] * u0 + V[x][1] * u1 + V[x][2] * u2, x) for x in br])
+        keys = breaks.keys()
         for piece in self.pieces:
             ids, labs, srcs, fi = piece
-            if not any(l in self.breaks for l in labs):
+            if keys.isdisjoint(labs):
                 continue
             n_ids, n_labs, n_src = [], [], []
             m = len(ids)
             for i in range(m):
-                a, b = ids[i], ids[(i + 1) % m]
-                n_ids.append(a); n_labs.append(labs[i]); n_src.append(srcs[i])
-                br = self.breaks.get(labs[i])
-                if not br:
+                a = ids[i]
+                b = ids[i + 1] if i + 1 < m else ids[0]
+                lab = labs[i]
+                n_ids.append(a); n_labs.append(lab); n_src.append(srcs[i])
+                inf = info.get(lab)
+                if inf is None:
                     continue
-                u = dirs[labs[i]]
-                ta = _dot(self.V[a], u)
-                tb = _dot(self.V[b], u)
-                tol = self.ctx.merge * _norm(u)
+                (u0, u1, u2), tol, proj = inf
+                pa, pb = V[a], V[b]
+                ta = pa[0] * u0 + pa[1] * u1 + pa[2] * u2
+                tb = pb[0] * u0 + pb[1] * u1 + pb[2] * u2
                 lo, hi = (ta, tb) if ta < tb else (tb, ta)
-                inner = []
-                for x in br:
-                    if x == a or x == b:
-                        continue
-                    tx = _dot(self.V[x], u)
-                    if lo + tol < tx < hi - tol:
-                        inner.append((tx, x))
+                inner = [(tx, x) for tx, x in proj if x != a and x != b and lo + tol < tx < hi - tol]
                 if inner:
                     inner.sort(reverse=ta > tb)
                     last = ta
                     for tx, x in inner:
                         if abs(tx - last) <= tol:
                             continue  # one vertex per place
-                        n_ids.append(x); n_labs.append(labs[i]); n_src.append(srcs[i])
+                        n_ids.append(x); n_labs.append(lab); n_src.append(srcs[i])
                         last = tx
             piece[0], piece[1], piece[2] = n_ids, n_labs, n_src
 
@@ -950,9 +955,9 @@ def _bound_pair(ctx: _Context, A: _Unit, B: _Unit, lines: list) -> bool:
 class _Graph:
     """Adjacency of a unit's pieces, with barriers and intersection contacts (G5, G6, G8).
 
-    ``adj[p]`` lists ``(q, barrier, midpoint)``: ``barrier`` is the tuple of intersections
-    whose S holds the shared edge (a cut edge, or a seam between two faces of one faceton),
-    else None. ``touch[p]``: the intersections piece p touches (for arriving).
+    ``adj[p]`` lists ``(q, barrier, midpoint, |midpoint - centroid p|, |centroid q -
+    midpoint|, midpoint in quanta)``: ``barrier`` is the tuple of intersections whose S holds
+    the shared edge (a cut edge, or a seam between two faces of one faceton), else None. ``touch[p]``: the intersections piece p touches (for arriving).
     ``comp[p]``: connected component over all edges (computed when asked)."""
 
     def __init__(self, ctx: _Context, pc: _Pieces):
@@ -992,7 +997,8 @@ class _Graph:
         for j in range(int(L.max())):
             valid = (j < L)[:, None]
             acc = acc + np.where(valid, X[np.minimum(starts + j, last)], 0.0)
-        self.cent = [tuple(c) for c in (acc / L[:, None]).tolist()]
+        C = acc / L[:, None]
+        self.cent = [tuple(c) for c in C.tolist()]
         fo = np.fromiter((p[3] for p in pieces), dtype=np.int64, count=npieces)
         if cuts:
             UT = np.array([c.ut for c in cuts], dtype=float)
@@ -1106,15 +1112,23 @@ class _Graph:
         fp, fq = fo[p], fo[q]
         same = (fp == fq) | (owner[fp] == owner[fq])
         a, b = np.minimum(ea[ex], eb[ex]), np.maximum(ea[ex], eb[ex])
-        mids = (0.5 * (Vn[a] + Vn[b])).tolist()
+        M = 0.5 * (Vn[a] + Vn[b])
+        # the flood's steps, computed once: centroid -> edge midpoint on either side (as
+        # _norm(_sub(.)) computes them) and the midpoint in quanta (the front's tie key)
+        dP, dQ = M - C[p], M - C[q]
+        wp = np.sqrt(dP[:, 0] * dP[:, 0] + dP[:, 1] * dP[:, 1] + dP[:, 2] * dP[:, 2]).tolist()
+        wq = np.sqrt(dQ[:, 0] * dQ[:, 0] + dQ[:, 1] * dQ[:, 1] + dQ[:, 2] * dQ[:, 2]).tolist()
+        mq = np.rint(M / ctx.quantum).astype(np.int64).tolist()
         bar_of: Dict[int, Optional[tuple]] = {}
         for key, s in barriers.items():
             bar_of[key] = tuple(sorted(s)) or None
-        for key, pp, qq, sm, mid in zip(ekey[ex].tolist(), p.tolist(), q.tolist(), same.tolist(), mids):
+        for key, pp, qq, sm, mid, w1, w2, m in zip(ekey[ex].tolist(), p.tolist(), q.tolist(), same.tolist(),
+                                                    M.tolist(), wp, wq, mq):
             mid = tuple(mid)
+            m = tuple(m)
             bar = bar_of.get(key) if sm else None
-            adj[pp].append((qq, bar, mid))
-            adj[qq].append((pp, bar, mid))
+            adj[pp].append((qq, bar, mid, w1, w2, m))
+            adj[qq].append((pp, bar, mid, w2, w1, m))
 
     @property
     def comp(self) -> List[int]:
@@ -1129,7 +1143,7 @@ class _Graph:
                 return i
 
             for p, lst in enumerate(self.adj):
-                for q, _, _ in lst:
+                for q, *_ in lst:
                     rp, rq = find(p), find(q)
                     if rp != rq:
                         parent[rq] = rp
@@ -1211,30 +1225,32 @@ def _flood(ctx: _Context, units, sides, graphs, cuts):
         gr = graphs[u]
         heap = list(starts)
         heapq.heapify(heap)
-        reached, cent = gr.reached, gr.cent
+        reached, adj, touch, dist = gr.reached, gr.adj, gr.touch, gr.dist
+        got = arrived[u]
+        rank = units[u].rank
+        pop, push = heapq.heappop, heapq.heappush
         while heap:
-            d, pi = heapq.heappop(heap)
+            d, pi = pop(heap)
             if reached[pi]:
                 continue
             reached[pi] = True
-            gr.dist[pi] = d
-            arrived[u].update(gr.touch[pi])
-            c = cent[pi]
-            for qj, bar, mid in gr.adj[pi]:
+            dist[pi] = d
+            got.update(touch[pi])
+            # adj entries: neighbour, barrier, edge midpoint, centroid -> midpoint,
+            # midpoint -> neighbour's centroid, midpoint in quanta
+            for qj, bar, mid, w1, w2, mq in adj[pi]:
                 if reached[qj]:
                     continue
-                dm = d + _norm(_sub(mid, c))
+                dm = d + w1
                 if bar is None:
-                    heapq.heappush(heap, (dm + _norm(_sub(cent[qj], mid)), qj))
+                    push(heap, (dm + w2, qj))
                 else:
-                    key = (int(round(dm / q)), tuple(int(round(x / q)) for x in mid),
-                           units[u].rank, u, qj)
-                    heapq.heappush(fronts, (key, qj, bar, dm, mid))
+                    push(fronts, ((int(round(dm / q)), mq, rank, u, qj), qj, bar, dm, mid, w2))
 
     for u in (0, 1):
         flood(u, _seeds(ctx, units[u], sides[u], graphs[u]))
     while fronts:
-        key, qj, bar, dm, mid = heapq.heappop(fronts)
+        key, qj, bar, dm, mid, w2 = heapq.heappop(fronts)
         u = key[3]
         gr = graphs[u]
         if gr.reached[qj]:
@@ -1243,7 +1259,7 @@ def _flood(ctx: _Context, units, sides, graphs, cuts):
             ctx.stats["closed_fronts"] += 1
             continue  # closed intersection
         ctx.stats["open_fronts"] += 1
-        flood(u, [(dm + _norm(_sub(gr.cent[qj], mid)), qj)])
+        flood(u, [(dm + w2, qj)])
 
 
 def _rebuild(U: _Unit, pc: _Pieces, keep):

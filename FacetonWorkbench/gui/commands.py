@@ -259,6 +259,10 @@ def _make_preset_command(kind, suffix, menu, tip):
                 report(RuntimeError(translate("Facetons", "make a faceton model first")),
                        menu)
                 return
+            if FreeCADGui.Control.activeDialog():
+                report(RuntimeError(translate("Facetons", "close the open task panel first")),
+                       menu)
+                return
             _settle()
             pl = placement_in_front_of_view()
             n = pl.Rotation.multVec(FreeCAD.Vector(0, 0, 1))
@@ -296,6 +300,10 @@ class EditPreset(_Command):
 
     def Activated(self):
         from .taskpanels import PresetTaskPanel
+        if FreeCADGui.Control.activeDialog():
+            report(RuntimeError(translate("Facetons", "close the open task panel first")),
+                   translate("Facetons", "Edit group parameters"))
+            return
         _settle()
         FreeCADGui.Control.showDialog(PresetTaskPanel(_selection()[0]))
 

@@ -339,7 +339,23 @@ class ViewProviderFacetonGroup(_Base):
         return True
 
     def onDelete(self, vobj, subelements):
-        # deleting a group keeps its members (they move up to the parent)
+        """Deleting a group keeps its members: they move up to the group's parent, where
+        they are now (in the same undo step as the deletion)."""
+        obj = vobj.Object
+        if is_model(obj) or subelements:
+            return True
+        parent = parent_of(obj)
+        for m in list(obj.Group):
+            glob = m.getGlobalPlacement()
+            obj.removeObject(m)
+            if parent is not None:
+                parent.addObject(m)
+                m.Placement = parent.getGlobalPlacement().inverse().multiply(glob)
+            else:
+                m.Placement = glob
+            vp = getattr(getattr(m, "ViewObject", None), "Proxy", None)
+            if hasattr(vp, "refresh"):
+                vp.refresh()
         return True
 
     def local_mesh(self, fresh: bool = False):

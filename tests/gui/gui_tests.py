@@ -253,6 +253,19 @@ class TestModelCommands(GuiCase):
         self.assertEqual(self.colour(f["south"]), gray)
         self.assertEqual(self.colour(f["west"]), red)
         self.assertTrue(model.Closed, "grouping keeps the model closed")
+        # deleting a group (Std_Delete, the Delete key) keeps its members in place
+        self.select(f["east"], f["roof"])
+        self.run_command("Faceton_Group")
+        grp2 = [o for o in model.Group if o.Name.startswith("Group") and o is not grp][0]
+        name2 = grp2.Name
+        self.select(grp2)
+        FreeCADGui.runCommand("Std_Delete")
+        process()
+        self.assertIsNone(self.doc.getObject(name2))
+        self.assertIn(f["east"], model.Group)
+        self.assertTrue(f["east"].getGlobalPlacement().Base.isEqual(
+            FreeCAD.Vector(4000, 1500, 1250), 1e-6))
+        self.assertEqual(self.colour(f["east"]), gray)
         self.select(grp)
         name = grp.Name
         self.run_command("Faceton_Ungroup")

@@ -189,8 +189,14 @@ class DeviceController(QtCore.QObject):
         self.stream = PoseStream(src, rate_hz=max(1, pref("RateHz")))
         self.finished = False
         self._reported_error = None
+        try:
+            b.start(placement_in_front_of_view())     # the yellow disk, before any thread
+        except Exception as e:
+            error(translate("Facetons", "Facetons: cannot start driving {model}: {err}").format(
+                model=model.Label, err=e))
+            self.stream = self.binding = None
+            return False
         self.stream.start()
-        b.start(placement_in_front_of_view())
         self.timer.start(max(1, int(1000 / max(1, pref("RateHz")))))
         message(translate("Facetons", "Facetons: driving {model} from {url}").format(
             url=url, model=model.Label))

@@ -428,29 +428,46 @@ class _Unit:
 
     @property
     def comp(self) -> List[int]:
-        """Connected component (through shared edges) of each face, computed once per mesh."""
+        """Connected component (through shared edges) of each face, computed once per mesh
+        (labels only tell the components apart)."""
         if self._comp is None:
-            parent = list(range(len(self.faces)))
-
-            def find(i):
-                while parent[i] != i:
-                    parent[i] = parent[parent[i]]
-                    i = parent[i]
-                return i
-
-            first: Dict[tuple, int] = {}
-            for fi, f in enumerate(self.faces):
-                m = len(f)
-                for i in range(m):
-                    a, b = f[i], f[(i + 1) % m]
-                    key = (a, b) if a < b else (b, a)
-                    g = first.setdefault(key, fi)
-                    if g != fi:
-                        ra, rb = find(g), find(fi)
-                        if ra != rb:
-                            parent[rb] = ra
-            self._comp = [find(i) for i in range(len(self.faces))]
+            faces = self.faces
+            nf = len(faces)
+            if not nf:
+                self._comp = []
+                return self._comp
+            L = np.fromiter((len(f) for f in faces), dtype=np.int64, count=nf)
+            E = int(L.sum())
+            a = np.fromiter((i for f in faces for i in f), dtype=np.int64, count=E)
+            starts = np.cumsum(L) - L
+            nxt = np.arange(1, E + 1)
+            nxt[starts + L - 1] = starts
+            b = a[nxt]
+            nv = max(len(self.V), int(a.max()) + 1)
+            key = np.minimum(a, b) * nv + np.maximum(a, b)
+            order = np.argsort(key, kind="stable")
+            same = key[order][1:] == key[order][:-1]
+            fid = np.repeat(np.arange(nf), L)
+            self._comp = _components(nf, fid[order][:-1][same], fid[order][1:][same]).tolist()
         return self._comp
+
+
+def _components(n: int, i: np.ndarray, j: np.ndarray) -> np.ndarray:
+    """Connected components of the graph on ``n`` nodes with edges ``(i[k], j[k])``: one label
+    per node (the smallest node of its component)."""
+    parent = np.arange(n)
+    while True:
+        ri, rj = parent[i], parent[j]
+        diff = ri != rj
+        if not diff.any():
+            return parent
+        ri, rj = ri[diff], rj[diff]
+        parent[np.maximum(ri, rj)] = np.minimum(ri, rj)  # hook a root onto a smaller root
+        while True:
+            pp = parent[parent]
+            if (pp == parent).all():
+                break
+            parent = pp
 
 
 def _unit_distance(a: _Unit, b: _Unit) -> float:
@@ -975,6 +992,7 @@ class _Graph:
         self.reached = [False] * npieces
         self.dist = [math.inf] * npieces
         self._comp = None
+        self._pairs = (np.zeros(0, dtype=np.int64), np.zeros(0, dtype=np.int64))
         if not npieces:
             self.cent = []
             return
@@ -1109,6 +1127,7 @@ class _Graph:
         p, q = epi[ex], epi[ey]
         keep = p != q
         ex, p, q = ex[keep], p[keep], q[keep]
+        self._pairs = (p, q)
         fp, fq = fo[p], fo[q]
         same = (fp == fq) | (owner[fp] == owner[fq])
         a, b = np.minimum(ea[ex], eb[ex]), np.maximum(ea[ex], eb[ex])
@@ -1132,22 +1151,11 @@ class _Graph:
 
     @property
     def comp(self) -> List[int]:
-        """Connected component of each piece over all edges, barriers included (G6)."""
+        """Connected component of each piece over all edges, barriers included (G6); labels
+        only tell the components apart."""
         if self._comp is None:
-            parent = list(range(len(self.adj)))
-
-            def find(i):
-                while parent[i] != i:
-                    parent[i] = parent[parent[i]]
-                    i = parent[i]
-                return i
-
-            for p, lst in enumerate(self.adj):
-                for q, *_ in lst:
-                    rp, rq = find(p), find(q)
-                    if rp != rq:
-                        parent[rq] = rp
-            self._comp = [find(p) for p in range(len(self.adj))]
+            p, q = self._pairs
+            self._comp = _components(len(self.adj), p, q).tolist()
         return self._comp
 
 

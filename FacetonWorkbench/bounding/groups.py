@@ -318,6 +318,8 @@ class _Context:
         self.P, self.N, self.D = s.P, s.N, s.D
         self.rank = s.rank
         self.eps, self.merge, self.quantum = s.eps, s.merge, s.quantum
+        self.Pt = [tuple(x) for x in self.P.tolist()]  # points and normals as tuples
+        self.Nt = [tuple(x) for x in self.N.tolist()]
         self.stats = defaultdict(float)
 
     def leaf_setup(self, facetons):
@@ -577,6 +579,15 @@ class _Cut:
         self.B = tuple((x0 + u * (t1 - base)).tolist())
         self.ut = tuple(u.tolist())
 
+    @classmethod
+    def made(cls, fa, fb, x0, u, t0, t1, mid, A, B):
+        """A cut whose midpoint and ends (lists) were computed by the caller."""
+        c = cls.__new__(cls)
+        c.fa, c.fb, c.x0, c.u, c.t0, c.t1 = fa, fb, x0, u, t0, t1
+        c.key, c.A, c.B = tuple(mid), tuple(A), tuple(B)
+        c.ut = tuple(u.tolist())
+        return c
+
 
 def _padded(U: _Unit) -> np.ndarray:
     """The unit's faces as an (F, cap, 3) array, each padded with its last vertex (the
@@ -639,7 +650,16 @@ def _find_cuts(ctx: _Context, A: _Unit, B: _Unit) -> List[_Cut]:
     det = ln[hit] ** 2  # = 1 - c^2, without the cancellation for nearly parallel planes
     x0 = (((da[hit] - db[hit] * c) / det)[:, None] * na[hit]
           + ((db[hit] - da[hit] * c) / det)[:, None] * nb[hit])
-    return [_Cut(int(ia[k]), int(ib[k]), x0[j], u[k], t0[k], t1[k]) for j, k in enumerate(hit.tolist())]
+    # the cuts' points, as _Cut computes them one by one, for all at once
+    hl = hit.tolist()
+    base = np.array([float(u[k] @ x0[j]) for j, k in enumerate(hl)])
+    uh, th0, th1 = u[hit], t0[hit], t1[hit]
+    mid = (x0 + uh * (0.5 * (th0 + th1) - base)[:, None]).tolist()
+    pa = (x0 + uh * (th0 - base)[:, None]).tolist()
+    pb = (x0 + uh * (th1 - base)[:, None]).tolist()
+    return [_Cut.made(f, g, x0[j], u[k], s0, s1, m_, a_, b_)
+            for j, (k, f, g, s0, s1, m_, a_, b_) in enumerate(zip(
+                hl, ia[hit].tolist(), ib[hit].tolist(), th0.tolist(), th1.tolist(), mid, pa, pb))]
 
 
 class _Pieces:
@@ -1180,22 +1200,26 @@ def _point_poly_dist(p, pts, n) -> float:
 def _seeds(ctx: _Context, U: _Unit, pc: _Pieces, gr: _Graph):
     """Seed pieces of a unit with their starting distances (G6, G7)."""
     by_owner: Dict[int, List[int]] = defaultdict(list)
+    owner = U.owner
     for pi, p in enumerate(pc.pieces):
-        by_owner[U.owner[p[3]]].append(pi)
+        by_owner[owner[p[3]]].append(pi)
     V = gr.V
 
     tol = ctx.merge
 
     def piece_of(f, cand):
         """The piece holding the faceton's point, else the nearest one (ties: lowest index)."""
-        p = tuple(ctx.P[f].tolist())
-        n = tuple(ctx.N[f].tolist())
         if len(cand) == 1:
             return cand[0]
+        p = ctx.Pt[f]
+        n = ctx.Nt[f]
+        p0, p1, p2 = p
+        box, pieces = pc.box, pc.pieces
         for pi in cand:  # pieces whose box holds the point are tried first
-            lo, hi = pc.box[pi]
-            if all(lo[i] - tol <= p[i] <= hi[i] + tol for i in range(3)) and \
-                    _point_poly_dist(p, [V[i] for i in pc.pieces[pi][0]], n) <= tol:
+            lo, hi = box[pi]
+            if lo[0] - tol <= p0 <= hi[0] + tol and lo[1] - tol <= p1 <= hi[1] + tol and \
+                    lo[2] - tol <= p2 <= hi[2] + tol and \
+                    _point_poly_dist(p, [V[i] for i in pieces[pi][0]], n) <= tol:
                 return pi
         return min(cand, key=lambda pi: (_point_poly_dist(p, [V[i] for i in pc.pieces[pi][0]], n), pi))
 
@@ -1204,7 +1228,7 @@ def _seeds(ctx: _Context, U: _Unit, pc: _Pieces, gr: _Graph):
         cand = by_owner.get(f)
         if cand:
             pi = piece_of(f, cand)
-            seeds.append((_norm(_sub(tuple(ctx.P[f].tolist()), gr.cent[pi])), pi))
+            seeds.append((_norm(_sub(ctx.Pt[f], gr.cent[pi])), pi))
     if not U.loose:
         seeded = {gr.comp[pi] for _, pi in seeds}
         kp = ctx.P[U.kernels[0]]

@@ -230,6 +230,9 @@ class Binding:
     1 = place). Callbacks, all called on the caller's thread: ``on_preview(binding)`` after
     every pose that moved something during a gesture; ``on_state(binding, old, new)`` when
     the state changes; ``on_gesture(binding, name)`` after a gesture was committed.
+    ``grab_radius``: grab only within this distance (mm) of the disk; 0 = the nearest.
+    ``follows`` (attribute, default True): False for a grab-only tool (the mouse's
+    push/pull), which makes and follows no active disk.
     """
 
     def __init__(self, model, mode: str = "offset", scale: float = 1.0,
@@ -262,7 +265,6 @@ class Binding:
         self.gestures = 0
         self._clutch: Optional[Clutch] = None
         self._others: List[Tuple[Vec, Vec]] = []
-        self._moved = False
 
     # --- lifecycle -----------------------------------------------------------------------
 
@@ -448,7 +450,6 @@ class Binding:
     def _drive(self, obj, grab: bool = False):
         """Make ``obj`` the moved object, clutched from its current pose."""
         self.target = obj
-        self._moved = False
         if self.mode == "absolute" and not grab:
             self._clutch = None
         else:
@@ -486,7 +487,6 @@ class Binding:
         if self.gesture is None:
             self._open(CARRY if self.state == FOLLOWING else "Grab " + target.Label)
         target.Placement = local
-        self._moved = True
         if self.on_preview is not None:
             self.on_preview(self)
 
@@ -508,7 +508,6 @@ class Binding:
         finally:
             self.doc.commitTransaction()
         self.gestures += 1
-        self._moved = False
         if self.on_gesture is not None:
             self.on_gesture(self, name)
 

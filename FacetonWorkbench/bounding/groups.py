@@ -1602,12 +1602,18 @@ def _orient(verts, faces, srcs):
                     comp.append(g)
                     queue.append(g)
         if closed:
+            # every face's fan of triangles, crossed in one go (np.cross works row by row)
+            fs = [faces[fi][::-1] if flip[fi] else faces[fi] for fi in comp]
+            i0 = np.array([f[0] for f in fs for _ in range(len(f) - 2)], dtype=np.int64)
+            i1 = np.array([v for f in fs for v in f[1:-1]], dtype=np.int64)
+            i2 = np.array([v for f in fs for v in f[2:]], dtype=np.int64)
+            cr = np.cross(verts[i1] - verts[i0], verts[i2] - verts[i0])
             vol = 0.0
-            for fi in comp:
-                f = faces[fi][::-1] if flip[fi] else faces[fi]
-                P = verts[f]
-                cr = np.cross(P[1:-1] - P[0], P[2:] - P[0])
-                vol += float((cr @ P[0]).sum())
+            s = 0
+            for f in fs:
+                e = s + len(f) - 2
+                vol += float((cr[s:e] @ verts[f[0]]).sum())
+                s = e
             if vol < 0:
                 for fi in comp:
                     flip[fi] = not flip[fi]

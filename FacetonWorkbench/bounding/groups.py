@@ -820,26 +820,36 @@ class _Pieces:
         m = len(ids)
         cls = [1 if x > eps else (-1 if x < -eps else 0) for x in s]
         cut = ("k", k)
-        sides = []
-        for sign in (1, -1):
-            o_ids, o_labs, o_src = [], [], []
-            for i in range(m):
-                j = (i + 1) % m
-                ca, cb = cls[i] * sign, cls[j] * sign
-                if ca >= 0:
-                    if cb >= 0:
-                        o_ids.append(ids[i]); o_labs.append(labs[i]); o_src.append(srcs[i])
-                    elif ca > 0:
-                        o_ids.append(ids[i]); o_labs.append(labs[i]); o_src.append(srcs[i])
-                        x = self._vertex(labs[i], k, ids[i], ids[j], s[i], s[j], n, d)
-                        o_ids.append(x); o_labs.append(cut); o_src.append(cut_src)
-                    else:
-                        o_ids.append(ids[i]); o_labs.append(cut); o_src.append(cut_src)
-                elif cb > 0:
-                    x = self._vertex(labs[i], k, ids[i], ids[j], s[i], s[j], n, d)
-                    o_ids.append(x); o_labs.append(labs[i]); o_src.append(srcs[i])
-            sides.append((o_ids, o_labs, o_src))
-        return sides[0], sides[1]
+        p_ids, p_labs, p_src = [], [], []
+        n_ids, n_labs, n_src = [], [], []
+        # one walk for both sides; a crossing point is made (or found) once per crossing
+        # edge, in edge order, as the walk of the positive side alone would make it
+        for i in range(m):
+            j = i + 1 if i + 1 < m else 0
+            ca, cb = cls[i], cls[j]
+            a, lab, sr = ids[i], labs[i], srcs[i]
+            if ca > 0:
+                p_ids.append(a); p_labs.append(lab); p_src.append(sr)
+                if cb < 0:
+                    x = self._vertex(lab, k, a, ids[j], s[i], s[j], n, d)
+                    p_ids.append(x); p_labs.append(cut); p_src.append(cut_src)
+                    n_ids.append(x); n_labs.append(lab); n_src.append(sr)
+            elif ca < 0:
+                n_ids.append(a); n_labs.append(lab); n_src.append(sr)
+                if cb > 0:
+                    x = self._vertex(lab, k, a, ids[j], s[i], s[j], n, d)
+                    n_ids.append(x); n_labs.append(cut); n_src.append(cut_src)
+                    p_ids.append(x); p_labs.append(lab); p_src.append(sr)
+            else:  # on the plane: on both sides
+                if cb >= 0:
+                    p_ids.append(a); p_labs.append(lab); p_src.append(sr)
+                else:
+                    p_ids.append(a); p_labs.append(cut); p_src.append(cut_src)
+                if cb <= 0:
+                    n_ids.append(a); n_labs.append(lab); n_src.append(sr)
+                else:
+                    n_ids.append(a); n_labs.append(cut); n_src.append(cut_src)
+        return (p_ids, p_labs, p_src), (n_ids, n_labs, n_src)
 
     def _mark_ends(self, g, edges):
         """Put a vertex on the cut edges at every end of the intersections in ``g`` (one

@@ -409,9 +409,10 @@ class _Unit:
             self.Va = Va
             if boxes is not None:
                 lo, hi = boxes
-            else:
-                lo = np.array([Va[f].min(axis=0) for f in faces])
-                hi = np.array([Va[f].max(axis=0) for f in faces])
+            else:  # per face, over its vertices padded with its last one (min, max exact)
+                cap = max(len(f) for f in faces)
+                P = Va[np.array([list(f) + [f[-1]] * (cap - len(f)) for f in faces], dtype=np.int64)]
+                lo, hi = P.min(axis=1), P.max(axis=1)
         else:
             self.Va = np.zeros((0, 3))
             lo = hi = np.zeros((0, 3))

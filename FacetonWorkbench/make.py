@@ -32,11 +32,12 @@ def transaction(doc, name: str):
     """One undo step named ``name``; aborted (and its new objects removed) on error.
 
     Nested blocks (``make_faceton`` inside a scene load, say) join the outermost one, and so
-    does a block run while the caller has a transaction with changes pending. FreeCAD opens
-    transactions lazily, so the nesting is counted here rather than read from the document.
+    does a block run while the caller (a task panel, a device gesture) has a transaction
+    open: ``FreeCAD.getActiveTransaction()`` reports it as soon as it is opened, whereas
+    ``doc.HasPendingTransaction`` only turns true after its first change.
     """
     depth = _depth.get(doc.Name, 0)
-    own = depth == 0 and not doc.HasPendingTransaction
+    own = depth == 0 and FreeCAD.getActiveTransaction() is None
     before = {o.Name for o in doc.Objects}
     if own:
         doc.openTransaction(name)

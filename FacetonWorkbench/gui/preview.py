@@ -25,7 +25,7 @@ def model_mesh(model):
     """The kernel's mesh of ``model``'s tree, in document coordinates -- the same function
     the model's ``execute`` uses, so the preview is what the shells become."""
     from ..objects import group
-    return group.bound_tree(group.tree_of(model), model.Proxy.ground(model))
+    return group.bound_tree(group.tree_of(model), model.Proxy.ground(model), model.Proxy.margin(model))
 
 
 class MeshPreview:

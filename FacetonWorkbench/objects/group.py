@@ -154,9 +154,12 @@ def kernel_tree(node: Node, root: bool = True):
     return bounding.Group(node.name, tuple(children), kernel)
 
 
-def bound_tree(node: Node, ground: float) -> "bounding.Mesh":
-    """The one place where the document's tree is handed to the kernel (paper 5.2)."""
-    return bounding.bound(kernel_tree(node), ground=ground)
+def bound_tree(node: Node, ground: float, margin: float | None = None) -> "bounding.Mesh":
+    """The one place where the document's tree is handed to the kernel (paper 5.2).
+
+    ``margin``: how far the scene box reaches beyond the faceton points (mm); None or 0
+    lets the kernel choose (the points' bounding-box diagonal)."""
+    return bounding.bound(kernel_tree(node), ground=ground, margin=margin or None)
 
 
 def _local_mesh(mesh, placement):
@@ -233,9 +236,13 @@ class FacetonGroup:
         model = root_model(obj)
         return float(model.Ground) if model is not None else 0.0
 
+    def margin(self, obj) -> float | None:
+        model = root_model(obj)
+        return model.Proxy.margin(model) if model is not None and model is not obj else None
+
     def execute(self, obj):
         t0 = time.perf_counter()
-        mesh = bound_tree(tree_of(obj), self.ground(obj))
+        mesh = bound_tree(tree_of(obj), self.ground(obj), self.margin(obj))
         t1 = time.perf_counter()
         built = shapes.mesh_to_shape(_local_mesh(mesh, global_placement(obj)))
         t2 = time.perf_counter()
@@ -276,9 +283,16 @@ class FacetonModel(FacetonGroup):
         super().set_properties(obj)
         add_property(obj, "App::PropertyDistance", "Ground", "Model",
                      "Height of the ground plane (mm); faces are clipped to z >= Ground", 0.0)
+        add_property(obj, "App::PropertyDistance", "Margin", "Model",
+                     "How far the scene box reaches beyond the faceton points (mm); "
+                     "0 = automatic (the diagonal of the points' bounding box)", 0.0)
 
     def ground(self, obj) -> float:
         return float(obj.Ground)
+
+    def margin(self, obj) -> float | None:
+        value = float(getattr(obj, "Margin", 0.0))
+        return value if value > 0 else None
 
 
 def mesh_of(obj) -> "bounding.Mesh":
@@ -290,9 +304,11 @@ def mesh_of(obj) -> "bounding.Mesh":
     """
     proxy = obj.Proxy
     mesh = getattr(proxy, "mesh", None)
-    stale = any("Touched" in o.State or "Invalid" in o.State for o in obj.Document.Objects)
+    # getStatusString(), not State: a Faceton's own "State" property hides FreeCAD's list
+    stale = any(not o.isValid() or o.getStatusString() == "Touched"
+                for o in obj.Document.Objects)
     if mesh is None or stale:
-        mesh = bound_tree(tree_of(obj), proxy.ground(obj))
+        mesh = bound_tree(tree_of(obj), proxy.ground(obj), proxy.margin(obj))
     return mesh
 
 

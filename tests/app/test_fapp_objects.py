@@ -87,6 +87,18 @@ class TestCreation(DocTestCase):
         self.assertGreater(model.OpenEdges + model.BoxFaces, 0)
         self.assertEqual(model.Volume, 0.0)
 
+    def test_model_margin_sizes_the_scene_box(self):
+        # a lone wall reaches the scene box: the model's Margin sets how far (0 = automatic)
+        model = make.make_model(doc=self.doc)
+        make.make_faceton((0, 0, 1000), (0, 1, 0), parent=model)
+        self.doc.recompute()
+        auto = model.Shape.BoundBox.XLength
+        self.assertAlmostEqual(auto, 2000.0, delta=1e-6)  # no scale: 1 m each side
+        model.Margin = 5000.0
+        self.doc.recompute()
+        self.assertAlmostEqual(model.Shape.BoundBox.XLength, 10000.0, delta=1e-6)
+        self.assertAlmostEqual(mesh_of(model).vertices[:, 0].ptp(), 10000.0, delta=1e-6)
+
     def test_parent_defaults_and_errors(self):
         model = make.make_model(doc=self.doc)
         f = make.make_faceton((0, 0, 0), (0, 0, 1), doc=self.doc)

@@ -230,8 +230,11 @@ def _orient(verts, faces, flabels):
     ok = f1 != f2
     h1, h2, f1, f2 = h1[ok], h2[ok], f1[ok], f2[ok]
     same_way = ((he.a[h1] < he.b[h1]) == (he.a[h2] < he.b[h2])).astype(np.int64)
-    _, parity = propagate(nf, np.concatenate([f1, f2]), np.concatenate([f2, f1]),
-                          np.concatenate([same_way, same_way]))
+    if same_way.any():
+        _, parity = propagate(nf, np.concatenate([f1, f2]), np.concatenate([f2, f1]),
+                              np.concatenate([same_way, same_way]))
+    else:  # already consistent (facetons facing outwards): nothing to propagate
+        parity = np.zeros(nf, dtype=np.int64)
     comp, closed = components(he, nf)
     flipped = parity == 1
     vol = signed_volumes(verts, he, comp, len(closed), flipped)

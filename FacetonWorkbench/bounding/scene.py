@@ -68,6 +68,24 @@ def _number(value: Any, where: str, field_: str) -> float:
     return float(value)
 
 
+def _entry(item: Any, where: str, path: str, fields) -> None:
+    """An object with exactly ``fields``: the error names the first missing or unknown one."""
+    if not isinstance(item, dict):
+        _fail(where, path, "must be an object with " + ", ".join(fields))
+    for key in fields:
+        if key not in item:
+            _fail(where, f"{path}.{key}", "is missing")
+    bad = sorted(set(item) - set(fields))
+    if bad:
+        _fail(where, f"{path}.{bad[0]}", "unknown field")
+
+
+def _name(value: Any, where: str, path: str) -> str:
+    if not isinstance(value, str) or not value:
+        _fail(where, path, f"must be a non-empty string, got {json.dumps(value)}")
+    return value
+
+
 def _vec(value: Any, where: str, field_: str):
     if not isinstance(value, list) or len(value) != 3:
         _fail(where, field_, f"must be a list of three numbers, got {json.dumps(value)}")
@@ -99,17 +117,8 @@ def scene_from_dict(data: Any, where: str = "scene") -> Scene:
     seen = {}
     for i, item in enumerate(raw):
         f = f"facetons[{i}]"
-        if not isinstance(item, dict):
-            _fail(where, f, "must be an object with name, point and normal")
-        for key in ("name", "point", "normal"):
-            if key not in item:
-                _fail(where, f"{f}.{key}", "is missing")
-        bad = sorted(set(item) - {"name", "point", "normal"})
-        if bad:
-            _fail(where, f"{f}.{bad[0]}", "unknown field")
-        name = item["name"]
-        if not isinstance(name, str) or not name:
-            _fail(where, f"{f}.name", f"must be a non-empty string, got {json.dumps(name)}")
+        _entry(item, where, f, ("name", "point", "normal"))
+        name = _name(item["name"], where, f"{f}.name")
         if name in seen:
             _fail(where, f"{f}.name", f"duplicate name {name!r} (also facetons[{seen[name]}])")
         seen[name] = i
@@ -183,17 +192,8 @@ def build_tree(facetons, groups, presets, where: str = "scene", root_name: str =
     entries = {}
     for i, g in enumerate(groups):
         w = f"groups[{i}]"
-        if not isinstance(g, dict):
-            _fail(where, w, "must be an object with name, kernel and members")
-        bad = sorted(set(g) - {"name", "kernel", "members"})
-        if bad:
-            _fail(where, f"{w}.{bad[0]}", "unknown field")
-        for key in ("name", "kernel", "members"):
-            if key not in g:
-                _fail(where, f"{w}.{key}", "is missing")
-        name = g["name"]
-        if not isinstance(name, str) or not name:
-            _fail(where, f"{w}.name", f"must be a non-empty string, got {json.dumps(name)}")
+        _entry(g, where, w, ("name", "kernel", "members"))
+        name = _name(g["name"], where, f"{w}.name")
         if name in owner_of:
             _fail(where, f"{w}.name", f"name {name!r} is already used by {owner_of[name]}")
         owner_of[name] = w

@@ -1039,13 +1039,10 @@ class _Graph:
         eb = ea[nxt]
         epi = np.repeat(np.arange(npieces), L)
         Vn = np.asarray(V, dtype=float)
-        # centroids, summed vertex by vertex in order (as _centroid does)
-        X = Vn[ea]
-        acc = np.zeros((npieces, 3))
-        last = starts + L - 1
-        for j in range(int(L.max())):
-            valid = (j < L)[:, None]
-            acc = acc + np.where(valid, X[np.minimum(starts + j, last)], 0.0)
+        # centroids, summed vertex by vertex in order as _centroid does (add.accumulate is
+        # sequential along its axis; + 0.0 as Python's sum, which starts from 0)
+        idx = starts[:, None] + np.minimum(np.arange(int(L.max()))[None, :], (L - 1)[:, None])
+        acc = np.add.accumulate(Vn[ea[idx]], axis=1)[np.arange(npieces), L - 1] + 0.0
         C = acc / L[:, None]
         self.cent = [tuple(c) for c in C.tolist()]
         fo = np.fromiter((p[3] for p in pieces), dtype=np.int64, count=npieces)
@@ -1112,10 +1109,18 @@ class _Graph:
             if len(csel):
                 K = len(cuts)
                 lg = pc.line_group
-                glen = np.fromiter((len(lg[k]) if k in lg else 0 for k in range(K)), dtype=np.int64, count=K)
-                goff = np.cumsum(glen) - glen
-                gflat = np.fromiter((k for j in range(K) for k in lg.get(j, ())), dtype=np.int64,
-                                    count=int(glen.sum()))
+                # every line group once (cuts of one group share its list)
+                flat, where = [], {}
+                glen = np.zeros(K, dtype=np.int64)
+                goff = np.zeros(K, dtype=np.int64)
+                for k, grp in lg.items():
+                    o = where.get(id(grp))
+                    if o is None:
+                        o = where[id(grp)] = len(flat)
+                        flat.extend(grp)
+                    glen[k] = len(grp)
+                    goff[k] = o
+                gflat = np.array(flat, dtype=np.int64)
                 k0 = lk[csel]
                 nk = glen[k0]
                 rows = np.repeat(csel, nk)

@@ -911,7 +911,8 @@ class _Pieces:
             info[lab] = (u, merge * _norm(u),
                          [(V[x][0] * u0 + V[x][1] * u1 + V[x][2] * u2, x) for x in br])
         keys = breaks.keys()
-        for piece in self.pieces:
+        inw = self._inw
+        for pi, piece in enumerate(self.pieces):
             ids, labs, srcs, fi = piece
             if keys.isdisjoint(labs):
                 continue
@@ -939,6 +940,8 @@ class _Pieces:
                             continue  # one vertex per place
                         n_ids.append(x); n_labs.append(lab); n_src.append(srcs[i])
                         last = tx
+            if len(n_ids) != m:
+                inw.pop(pi, None)  # the polygon has new vertices: its edges changed
             piece[0], piece[1], piece[2] = n_ids, n_labs, n_src
 
 
@@ -1195,11 +1198,14 @@ class _Graph:
         return self._comp
 
 
-def _point_poly_dist(p, pts, n) -> float:
-    """Distance from ``p`` to the convex polygon ``pts`` (in the plane with normal ``n``)."""
+def _point_poly_dist(p, pts, n, inward=None) -> float:
+    """Distance from ``p`` to the convex polygon ``pts`` (in the plane with normal ``n``);
+    ``inward``: the polygon's :func:`_inward` when the caller has it."""
     h = _dot(_sub(p, pts[0]), n)
     q = (p[0] - n[0] * h, p[1] - n[1] * h, p[2] - n[2] * h)
-    if all(_dot(w, _sub(q, a)) >= 0 for a, w in _inward(pts, n)):
+    if inward is None:
+        inward = _inward(pts, n)
+    if all(_dot(w, _sub(q, a)) >= 0 for a, w in inward):
         return abs(h)
     best = math.inf
     m = len(pts)
@@ -1223,6 +1229,15 @@ def _seeds(ctx: _Context, U: _Unit, pc: _Pieces, gr: _Graph):
 
     tol = ctx.merge
 
+    inw = pc._inw  # inward normals per piece, where splitting computed them
+
+    def dist(p, pi, n):
+        pts = [V[i] for i in pc.pieces[pi][0]]
+        w = inw.get(pi)
+        if w is None:
+            w = inw[pi] = _inward(pts, n)
+        return _point_poly_dist(p, pts, n, w)
+
     def piece_of(f, cand):
         """The piece holding the faceton's point, else the nearest one (ties: lowest index)."""
         if len(cand) == 1:
@@ -1234,10 +1249,9 @@ def _seeds(ctx: _Context, U: _Unit, pc: _Pieces, gr: _Graph):
         for pi in cand:  # pieces whose box holds the point are tried first
             lo, hi = box[pi]
             if lo[0] - tol <= p0 <= hi[0] + tol and lo[1] - tol <= p1 <= hi[1] + tol and \
-                    lo[2] - tol <= p2 <= hi[2] + tol and \
-                    _point_poly_dist(p, [V[i] for i in pieces[pi][0]], n) <= tol:
+                    lo[2] - tol <= p2 <= hi[2] + tol and dist(p, pi, n) <= tol:
                 return pi
-        return min(cand, key=lambda pi: (_point_poly_dist(p, [V[i] for i in pc.pieces[pi][0]], n), pi))
+        return min(cand, key=lambda pi: (dist(p, pi, n), pi))
 
     seeds = []
     for f in U.kernels:

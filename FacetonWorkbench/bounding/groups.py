@@ -1515,6 +1515,7 @@ def _merge_coplanar(ctx, verts, faces, owners, srcs):
     union stays convex (G9). Faces are removed in place (lists shrink)."""
     vt = [tuple(v) for v in verts.tolist()]
     nrm = {o: tuple(ctx.N[o].tolist()) for o in set(owners)}
+    failed = set()  # pairs of faces (as they were) whose union is not convex: not retried
     while True:
         edge_users: Dict[tuple, List[int]] = defaultdict(list)
         for fi, f in enumerate(faces):
@@ -1530,8 +1531,12 @@ def _merge_coplanar(ctx, verts, faces, owners, srcs):
             p, q = users
             if p == q or p in dead or q in dead or owners[p] != owners[q]:
                 continue
+            fk = (tuple(faces[p]), tuple(faces[q]), owners[p])
+            if fk in failed:
+                continue
             res = _union(vt, faces[p], srcs[p], faces[q], srcs[q], nrm[owners[p]], ctx.merge)
             if res is None:
+                failed.add(fk)
                 continue
             faces[p], srcs[p] = res
             dead.add(q)

@@ -1008,8 +1008,9 @@ class _Graph:
 
     ``adj[p]`` lists ``(q, barrier, midpoint, |midpoint - centroid p|, |centroid q -
     midpoint|, midpoint in quanta)``: ``barrier`` is the tuple of intersections whose S holds
-    the shared edge (a cut edge, or a seam between two faces of one faceton), else None. ``touch[p]``: the intersections piece p touches (for arriving).
-    ``comp[p]``: connected component over all edges (computed when asked)."""
+    the shared edge (a cut edge, or a seam between two faces of one faceton), else None.
+    ``touch[p]``: the intersections piece p touches (for arriving). ``comp[p]``: connected
+    component over all edges (computed when asked)."""
 
     def __init__(self, ctx: _Context, pc: _Pieces):
         self.ctx = ctx

@@ -410,8 +410,7 @@ class _Unit:
             if boxes is not None:
                 lo, hi = boxes
             else:  # per face, over its vertices padded with its last one (min, max exact)
-                cap = max(len(f) for f in faces)
-                P = Va[np.array([list(f) + [f[-1]] * (cap - len(f)) for f in faces], dtype=np.int64)]
+                P = Va[_padded_ids(faces)]
                 lo, hi = P.min(axis=1), P.max(axis=1)
         else:
             self.Va = np.zeros((0, 3))
@@ -594,10 +593,17 @@ def _padded(U: _Unit) -> np.ndarray:
     """The unit's faces as an (F, cap, 3) array, each padded with its last vertex (the
     padding adds zero-length edges, which change no chord)."""
     if U._padded is None:
-        cap = max(len(f) for f in U.faces)
-        idx = np.array([f + [f[-1]] * (cap - len(f)) for f in U.faces], dtype=np.int64)
-        U._padded = U.Va[idx]
+        U._padded = U.Va[_padded_ids(U.faces)]
     return U._padded
+
+
+def _padded_ids(faces) -> np.ndarray:
+    """Vertex ids of ``faces`` as an (F, cap) array, each face padded with its last vertex."""
+    nf = len(faces)
+    L = np.fromiter((len(f) for f in faces), dtype=np.int64, count=nf)
+    flat = np.fromiter((i for f in faces for i in f), dtype=np.int64, count=int(L.sum()))
+    starts = np.cumsum(L) - L
+    return flat[starts[:, None] + np.minimum(np.arange(int(L.max()))[None, :], (L - 1)[:, None])]
 
 
 def _chords(P: np.ndarray, n: np.ndarray, d: np.ndarray, u: np.ndarray, eps: float):

@@ -17,5 +17,5 @@ done
 passed=$(awk '{p+=$1} END {print p+0}' "$tally")
 failed=$(awk '{f+=$2} END {print f+0}' "$tally")
 echo
-echo "all suites: ${passed} passed, ${failed} failed"
+echo "total: ${passed} passed, ${failed} failed"
 [ "$failed" -eq 0 ] && [ "$status" -eq 0 ] && [ "$passed" -gt 0 ]

@@ -151,12 +151,9 @@ def _clip_all(V, cnt, lab, n, d, new_label, eps, s=None):
     nxt = np.where(idx + 1 < cnt[:, None], idx + 1, 0)
     if np.ndim(new_label) == 1:
         new_label = np.asarray(new_label)[:, None]
-    if s is not None:
-        pass
-    elif np.ndim(n) == 2:
-        s = np.einsum("kvc,kc->kv", V, n) - np.asarray(d)[:, None]
-    else:
-        s = V @ n - d
+    if s is None:
+        s = np.einsum("kvc,kc->kv", V, n) - np.asarray(d)[:, None] if np.ndim(n) == 2 \
+            else V @ n - d
     s = np.where(valid, s, 0.0)
     sb = np.take_along_axis(s, nxt, axis=1)
     inside = valid & (s >= -eps)

@@ -21,3 +21,7 @@ unit: setup
 
 bench: setup
 	@$(PY) bench/bench_kernel.py
+	@$(PY) bench/bench_groups.py
+	@$(PY) bench/bench_recompute.py
+	@$(PY) bench/bench_devices.py
+	@$(PY) bench/bench_gui.py

@@ -114,8 +114,12 @@ def cmd_bound(args) -> int:
           f"({len(set(mesh.owners))} owners), {s['vertices']} vertices, "
           f"{s['open_edges']} open edges, {s['box_faces']} box faces, bound in {dt:.1f} ms")
     for i, sh in enumerate(s["shells"]):
-        vol = f"{sh['volume'] / 1e9:.3f} m^3" if sh["volume"] is not None else "open"
-        print(f"  shell {i + 1}: {sh['faces']} faces, {'closed' if sh['closed'] else 'open'}, {vol}")
+        state = f"closed, {sh['volume'] / 1e9:.3f} m^3" if sh["closed"] else "open"
+        print(f"  shell {i + 1}: {sh['faces']} faces, {state}")
+    if mesh.unbounded_facetons:
+        print(f"  faces still reaching the scene box: {', '.join(mesh.unbounded_facetons)}")
+    if mesh.open_facetons:
+        print(f"  open edges on: {', '.join(mesh.open_facetons)}")
     if mesh.empty:
         print(f"  facetons owning no face: {', '.join(mesh.empty)}")
     return 0
@@ -182,7 +186,7 @@ def build_one(scene_path: str, out_dir: str, ifc_type: str, png: bool = True) ->
                 files["step"] = f"{stem}.step"
                 t = lap("step", t)
             else:
-                names = [labels.get(n, n) for n in shapes.open_facetons(mesh)]
+                names = [labels.get(n, n) for n in mesh.open_facetons]
                 warning = (f"{os.path.basename(scene_path)}: the model is not closed "
                            f"({len(mesh.open_edges)} open edges on {', '.join(names) or 'no faceton'}"
                            f"{'; ' + str(len(mesh.box_faces)) + ' faces reach the scene box' if mesh.box_faces else ''}"
@@ -232,6 +236,8 @@ def make_report(scene_path, facetons, mesh, labels, timings, files, solids, ifc_
         "volume": sum(s["volume"] for s in shells if s["closed"]),
         "open_edges": int(len(mesh.open_edges)),
         "box_faces": int(len(mesh.box_faces)),
+        "open_facetons": sorted(labels.get(n, n) for n in mesh.open_facetons),
+        "unbounded_facetons": sorted(labels.get(n, n) for n in mesh.unbounded_facetons),
         "solids": [s.Volume for s in solids],
         "ifc_type": ifc_type if "ifc" in files else None,
         "files": dict(files),

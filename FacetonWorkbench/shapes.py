@@ -248,15 +248,6 @@ def _mesh_to_shape_api(mesh):
     return shape, order
 
 
-def open_facetons(mesh) -> List[str]:
-    """Facetons owning a face with an open edge, sorted."""
-    bad = set()
-    for e in mesh.open_edges:
-        for fi in mesh.edges[(int(e[0]), int(e[1]))]:
-            bad.add(mesh.owners[fi])
-    return sorted(bad)
-
-
 def mesh_to_solids(mesh) -> List["Part.Solid"]:
     """One solid per closed shell of the mesh, each with positive volume.
 
@@ -267,7 +258,7 @@ def mesh_to_solids(mesh) -> List["Part.Solid"]:
     if not shells:
         raise OpenShellError([], 0)
     if not all(s.closed for s in shells):
-        raise OpenShellError(open_facetons(mesh), len(mesh.open_edges))
+        raise OpenShellError(mesh.open_facetons, len(mesh.open_edges))
     solids = []
     for s in shells:
         text, _ = mesh_to_brep(mesh, [list(s.faces)])

@@ -83,6 +83,17 @@ class Mesh:
         return np.array(sorted(rows), dtype=np.int64).reshape(-1, 2)
 
     @property
+    def open_facetons(self) -> List[str]:
+        """Facetons owning a face with an open edge, sorted: where the model is not closed."""
+        return sorted({self.owners[fi] for e in self.open_edges.tolist()
+                       for fi in self.edges[(e[0], e[1])]})
+
+    @property
+    def unbounded_facetons(self) -> List[str]:
+        """Facetons owning a face that still reaches the scene box, sorted."""
+        return sorted({self.owners[fi] for fi in self.box_faces})
+
+    @property
     def is_closed(self) -> bool:
         """True when every edge is used by exactly two faces (and there is a face)."""
         return bool(self.faces) and all(len(fs) == 2 for fs in self.edges.values())
@@ -141,6 +152,8 @@ class Mesh:
             "vertices": int(len(self.vertices)),
             "open_edges": int(len(self.open_edges)),
             "box_faces": len(self.box_faces),
+            "open_facetons": self.open_facetons,
+            "unbounded_facetons": self.unbounded_facetons,
             "shells": [{"closed": s.closed, "faces": len(s.faces), "volume": s.volume}
                        for s in shells],
         }

@@ -120,6 +120,10 @@ class TestBuild(CliTestCase):
             report = json.load(fh)
         self.assertFalse(any(s["closed"] for s in report["shells"]))
         self.assertTrue(all(s["volume"] is None for s in report["shells"]))
+        # without a roof the four walls reach the scene box and carry the open edges
+        walls = sorted(b[0] for b in spec if b[0] not in ("floor",))
+        self.assertEqual(report["unbounded_facetons"], walls)
+        self.assertEqual(report["open_facetons"], walls)
 
 
 class TestBadInput(CliTestCase):

@@ -299,6 +299,9 @@ def test_open_boundary_and_box_faces_are_reported():
     m = bound(fs)
     assert sorted(m.box_faces) == [0, 1]
     assert len(m.open_edges) == 6  # each face: 4 edges, one shared
+    assert m.unbounded_facetons == m.open_facetons == ["south", "west"]
+    closed = bound(box("b", (0, 0, 0), (3000, 3000, 3000)))
+    assert closed.unbounded_facetons == closed.open_facetons == []
     for fi, o in enumerate(m.owners):
         other = "west" if o == "south" else "south"
         assert other in m.edge_sources[fi] and "ground" in m.edge_sources[fi] and "" in m.edge_sources[fi]

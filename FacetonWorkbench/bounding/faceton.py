@@ -36,9 +36,11 @@ class Faceton:
             raise ValueError(f"faceton name must be a non-empty string, got {self.name!r}")
         p = _vec3(self.point, "point", self.name)
         n = _vec3(self.normal, "normal", self.name)
-        length = math.hypot(*n)  # no overflow or underflow for extreme components
-        if length == 0.0:
+        big = max(abs(c) for c in n)
+        if big == 0.0:
             raise ValueError(f"faceton {self.name!r}: normal is zero: {n!r}")
+        n = (n[0] / big, n[1] / big, n[2] / big)  # no overflow for extreme components
+        length = math.hypot(*n)
         unit = (n[0] / length, n[1] / length, n[2] / length)
         object.__setattr__(self, "point", p)
         object.__setattr__(self, "normal", unit)

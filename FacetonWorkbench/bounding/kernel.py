@@ -6,7 +6,8 @@ Semantics (the paper leaves these open; each is a decision of this implementatio
    ground half-space ``z >= ground``. The scene box is the bounding box of the faceton
    points grown on every side by ``margin`` (default: the diagonal of the points' bounding
    box, so a convex polytope circumscribing a sphere through the points fits whenever its
-   vertices are within 3.4 sphere radii of the centre; 1000 mm when all points coincide).
+   vertices are within 3.4 sphere radii of the centre; 1000 mm when the points span less
+   than a micrometre: such a scene has no size of its own).
    A faceton whose plane *is* the ground plane keeps the whole bottom of the region (the
    side test is closed), so a floor faceton on the ground works.
 2. **Below ground.** A faceton whose point is below the ground is bounded like any other:
@@ -67,6 +68,7 @@ from .spatial import neighbours
 #: below this many facetons all pairs are generated at once (cheaper than bands)
 ALL_PAIRS_MAX = 160
 DEFAULT_MARGIN = 1000.0  # mm, used when the points span nothing
+MIN_SPAN = 1e-3  # mm: points closer together than a micrometre have no scene size
 
 
 class Setup:
@@ -94,7 +96,7 @@ class Setup:
         hi = self.P.max(axis=0)
         diag = float(np.linalg.norm(hi - lo))
         if margin is None:
-            margin = diag if diag > 0 else DEFAULT_MARGIN
+            margin = diag if diag >= MIN_SPAN else DEFAULT_MARGIN
         margin = float(margin)
         if not margin > 0 or not math.isfinite(margin):
             raise ValueError(f"bound: margin must be a positive length, got {margin!r}")

@@ -305,3 +305,11 @@ def test_open_boundary_and_box_faces_are_reported():
     for fi, o in enumerate(m.owners):
         other = "west" if o == "south" else "south"
         assert other in m.edge_sources[fi] and "ground" in m.edge_sources[fi] and "" in m.edge_sources[fi]
+
+
+def test_points_a_nanometre_apart_have_no_scene_size():
+    # found by fuzzing: a scene spanning 4e-9 mm used to get a 4e-9 mm scene box
+    fs = [Faceton("a", (0, -1000, 0), (1, 0, 0)), Faceton("b", (0, -1000, 3.7e-9), (1, 0, 0))]
+    m = bound(fs)
+    check_mesh(m, fs)
+    assert m.vertices[:, 1].ptp() == pytest.approx(2000.0)  # the 1 m default margin

@@ -45,7 +45,11 @@ def check_mesh(mesh, facetons, ground=0.0, closed=None, tol_rel=1e-6):
             # point inside (or on the boundary of) the convex face
             q = np.array(f.point)
             side = np.cross(E, q - P) @ fn
-            assert (side >= -tol * lens).all(), f"face {fi} ({owner}) does not contain its point"
+            if not (side >= -tol * lens).all():
+                # outside an edge's line: still fine when the point is in the polygon or on
+                # its boundary next to a tiny edge whose direction vertex fusion bent (its
+                # line, extended far, misses the point although the polygon holds it)
+                assert _inside_or_on(P, q, fn, tol), f"face {fi} ({owner}) does not contain its point"
     if len(V) > 1:
         diff = V[:, None, :] - V[None, :, :] if len(V) < 3000 else None
         if diff is not None:
@@ -65,6 +69,23 @@ def check_mesh(mesh, facetons, ground=0.0, closed=None, tol_rel=1e-6):
         else:
             assert not two
     return tol
+
+
+def _inside_or_on(P, q, normal, tol):
+    """Point ``q`` inside the planar polygon ``P`` (ray casting) or within ``tol`` of it."""
+    a = np.cross(normal, [1.0, 0, 0] if abs(normal[0]) < 0.9 else [0, 1.0, 0])
+    a /= np.linalg.norm(a)
+    b = np.cross(normal, a)
+    uv = np.stack([(P - q) @ a, (P - q) @ b], axis=1)
+    nxt = np.roll(uv, -1, axis=0)
+    E = nxt - uv
+    L2 = np.maximum((E ** 2).sum(axis=1), 1e-300)
+    t = np.clip(-(uv * E).sum(axis=1) / L2, 0, 1)
+    if np.linalg.norm(uv + t[:, None] * E, axis=1).min() <= tol:
+        return True
+    crosses = (uv[:, 1] > 0) != (nxt[:, 1] > 0)
+    x = uv[:, 0] - uv[:, 1] * E[:, 0] / np.where(E[:, 1] == 0, 1e-300, E[:, 1])
+    return bool(np.count_nonzero(crosses & (x > 0)) % 2)
 
 
 def mesh_signature(mesh):

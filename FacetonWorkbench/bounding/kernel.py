@@ -492,6 +492,7 @@ class ListState(State):
         r, pts, nrm, off = self.r, self.pts, self.nrm, self.off
         merge = self.s.merge
         screened = cuts = cand = 0
+        ii, jj = _canonical(self.s, ii, jj)
         for i, j, d in zip(ii.tolist(), jj.tolist(), dist.tolist()):
             screened += 1
             ri, rj = r[i], r[j]
@@ -578,6 +579,14 @@ def _interval(s, t, cnt, valid, eps):
     return lo, hi
 
 
+def _canonical(setup: Setup, ii, jj):
+    """Each pair with its geometrically lower faceton first: a pair is then computed in the
+    same floating-point order whatever the input order (the coplanar split, for one,
+    projects onto the first faceton's plane)."""
+    swap = setup.rank[ii] > setup.rank[jj]
+    return np.where(swap, jj, ii), np.where(swap, ii, jj)
+
+
 def _order(setup: Setup, ii, jj, dq):
     ri, rj = setup.rank[ii], setup.rank[jj]
     gmin, gmax = np.minimum(ri, rj), np.maximum(ri, rj)
@@ -595,6 +604,7 @@ def _run_pairs(state: State, ii, jj, dist, stats):
     earlier pending pair, so the ready pairs of a round touch pairwise distinct polygons
     and are tested and cut together, exactly as the sequential loop would.
     """
+    ii, jj = _canonical(state.s, ii, jj)
     total = len(ii)
     start = 0
     chunk = 32 if state.s.n <= ALL_PAIRS_MAX else 256

@@ -18,7 +18,7 @@ import FreeCAD
 import FreeCADGui
 from PySide import QtGui
 
-from ..objects.common import is_faceton, is_group, is_model, parent_of
+from ..objects.common import is_faceton, is_group, is_model, parent_of, release_members
 from . import presets
 from .common import (QT_TRANSLATE_NOOP, error, icon, message, pref, set_pref, translate)
 
@@ -378,17 +378,12 @@ class Ungroup(_Command):
         return len(sel) == 1 and is_group(sel[0]) and not is_model(sel[0])
 
     def Activated(self):
-        from .. import make
         _settle()
         grp = _selection()[0]
         doc = grp.Document
-        fn = getattr(make, "ungroup", None)
         try:
             with step("Ungroup", doc):
-                if fn is not None:
-                    members = fn(grp)
-                else:
-                    members = ungroup(grp)
+                members = ungroup(grp)
         except Exception as e:
             report(e, translate("Facetons", "Ungroup"))
             return
@@ -402,15 +397,7 @@ class Ungroup(_Command):
 def ungroup(grp):
     """Move ``grp``'s members to its parent keeping their document placement; delete it."""
     parent = parent_of(grp)
-    members = list(grp.Group)
-    for m in members:
-        glob = m.getGlobalPlacement()
-        grp.removeObject(m)
-        if parent is not None:
-            parent.addObject(m)
-            m.Placement = parent.getGlobalPlacement().inverse().multiply(glob)
-        else:
-            m.Placement = glob
+    members = release_members(grp)
     if parent is not None:
         parent.removeObject(grp)
     grp.Document.removeObject(grp.Name)

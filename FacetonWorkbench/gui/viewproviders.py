@@ -21,7 +21,7 @@ import math
 
 from pivy import coin
 
-from ..objects.common import is_faceton, is_group, is_model, parent_of, role
+from ..objects.common import is_faceton, is_group, is_model, parent_of, release_members, role
 from .common import icon
 
 YELLOW = (1.0, 0.83, 0.10)
@@ -344,15 +344,7 @@ class ViewProviderFacetonGroup(_Base):
         obj = vobj.Object
         if is_model(obj) or subelements:
             return True
-        parent = parent_of(obj)
-        for m in list(obj.Group):
-            glob = m.getGlobalPlacement()
-            obj.removeObject(m)
-            if parent is not None:
-                parent.addObject(m)
-                m.Placement = parent.getGlobalPlacement().inverse().multiply(glob)
-            else:
-                m.Placement = glob
+        for m in release_members(obj):
             vp = getattr(getattr(m, "ViewObject", None), "Proxy", None)
             if hasattr(vp, "refresh"):
                 vp.refresh()

@@ -79,3 +79,20 @@ def global_placement(obj) -> "FreeCAD.Placement":
         pl = parent.Placement.multiply(pl)
         parent = parent.getParentGeoFeatureGroup()
     return pl
+
+
+def release_members(grp) -> list:
+    """Move ``grp``'s members up to its parent (the document top level when it has none),
+    each keeping where it is in the document. Returns the members moved."""
+    parent = parent_of(grp)
+    members = list(grp.Group)
+    for m in members:
+        glob = global_placement(m)
+        grp.removeObject(m)
+        if parent is not None:
+            parent.addObject(m)
+            m.Placement = global_placement(parent).inverse().multiply(glob)
+        else:
+            m.Placement = glob
+    return members
+

@@ -55,8 +55,11 @@ def test_round_trip_poses_buttons_and_timing(tmp_path):
         assert elapsed >= span                         # played with its timing, not at once
         assert wait_for(lambda: len(events) == 2)
         assert replay.status().samples == len(sent)
-        last = got.last
-        assert approx_tuple(last.position, sent[-1][0]) and same_rotation(last.rotation, sent[-1][1])
+        # The stream hands poses over on its own thread, so the final one may arrive a little
+        # after the source says "finished"; it must arrive, and be the last one sent.
+        final = lambda: got.last is not None and approx_tuple(got.last.position, sent[-1][0])
+        assert wait_for(final), got.last
+        assert same_rotation(got.last.rotation, sent[-1][1])
         assert [(e.button, e.pressed) for e in events.items] == [(0, True), (0, False)]
         assert replay.status().malformed == 0
     finally:

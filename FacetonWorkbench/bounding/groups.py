@@ -904,7 +904,14 @@ class _Pieces:
 
     def _insert_breaks(self):
         """Make the pieces conforming: every vertex made on a line (an original edge or a
-        cut) is inserted into every piece edge on that line that holds it strictly inside."""
+        cut) is inserted into every piece edge on that line that holds it strictly inside.
+
+        A vertex goes into an edge only when it lies on it (within ``merge`` of the edge's
+        line), not just between its ends along the line: the edges labelled with one cut
+        need not be collinear when the cutting plane is nearly parallel to the face (the
+        side test is a distance to the *plane*, and within ``eps`` of a plane at a small
+        angle is a wide band of the face; vertices may also be off their own plane by up
+        to ``merge``), and inserting by position alone made non-convex pieces."""
         breaks = self.breaks
         if not breaks:
             return
@@ -939,6 +946,8 @@ class _Pieces:
                 lo, hi = (ta, tb) if ta < tb else (tb, ta)
                 inner = [(tx, x) for tx, x in proj if x != a and x != b and lo + tol < tx < hi - tol]
                 if inner:
+                    inner = [(tx, x) for tx, x in inner if _off_segment2(pa, pb, V[x]) <= merge * merge]
+                if inner:
                     inner.sort(reverse=ta > tb)
                     last = ta
                     for tx, x in inner:
@@ -949,6 +958,16 @@ class _Pieces:
             if len(n_ids) != m:
                 inw.pop(pi, None)  # the polygon has new vertices: its edges changed
             piece[0], piece[1], piece[2] = n_ids, n_labs, n_src
+
+
+def _off_segment2(pa, pb, x) -> float:
+    """Squared distance from ``x`` to the line through ``pa`` and ``pb``."""
+    e0, e1, e2 = pb[0] - pa[0], pb[1] - pa[1], pb[2] - pa[2]
+    w0, w1, w2 = x[0] - pa[0], x[1] - pa[1], x[2] - pa[2]
+    L2 = e0 * e0 + e1 * e1 + e2 * e2
+    t = (w0 * e0 + w1 * e1 + w2 * e2) / L2 if L2 > 0 else 0.0
+    f0, f1, f2 = w0 - e0 * t, w1 - e1 * t, w2 - e2 * t
+    return f0 * f0 + f1 * f1 + f2 * f2
 
 
 def _enters(pts, normal, A, B, merge) -> bool:

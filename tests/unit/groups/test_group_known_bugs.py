@@ -1,10 +1,15 @@
-"""Known bugs, kept as strict xfail tests until they are fixed (then drop the mark).
+"""Regression tests for bugs found by the fuzz suite (hypothesis), once strict xfails.
 
-Found by the fuzz suite (hypothesis) and older than the speed work on groups.py (the code
-before it gives the same face); see docs/groups.md, "Not done".
+Nearly horizontal tilt (fixed): faceton ``g1.0.f0`` is tilted 2.4e-7 rad from -z and cut
+by ``gf2`` (z = 1000). Splitting classifies vertices by their distance to the cutting
+*plane* (``eps``); for planes this close to parallel, vertices within ``eps`` of the
+plane (and vertices off their own plane by up to ``merge``, which the assembly allows) lie
+up to ``merge / sin(angle)``, here about 200 mm, away from the cut *line* in the face, so
+a piece's edges labelled with one cut were not collinear. ``_insert_breaks`` put a vertex
+made on one of those edges into another edge with the same label by its position along
+the line alone, and made a non-convex piece. A break vertex is now inserted only into an
+edge it lies on (within ``merge`` of the edge's line).
 """
-
-import pytest
 
 from FacetonWorkbench.bounding import Faceton, Group, bound
 from FacetonWorkbench.bounding.presets import make_preset
@@ -28,7 +33,6 @@ def tree():
                           Faceton("gf2", (0.0, 0.0, 1000.0), (0.0, 0.0, 1.0)), g0, g1))
 
 
-@pytest.mark.xfail(strict=True, raises=AssertionError, reason="non-convex face of g1.0.f0 (nearly horizontal tilted plane)")
 def test_nearly_horizontal_tilt_gives_convex_faces():
     root = tree()
     check_group_mesh(bound(root, ground=0.0), root.facetons(), points=False)

@@ -186,44 +186,117 @@ def _clip_all(V, cnt, lab, n, d, new_label, eps, s=None):
     return out, new_cnt, labs
 
 
+def _region_edges(setup: Setup):
+    """The region's twelve edges: start corners (12, 3), axis (12,), length (12,), and the
+    bitmask of the two region faces each edge lies on.
+
+    Faces, in label priority order: 0, 1 = x min, max; 2, 3 = y min, max; 4 = top;
+    5 = bottom (the ground when it is above the box bottom). Returns None when the region
+    is empty (ground at or above the box top).
+    """
+    lo, hi = setup.box_lo, setup.box_hi
+    zb = max(float(lo[2]), setup.ground)
+    if zb >= hi[2]:
+        return None
+    span = (float(hi[0] - lo[0]), float(hi[1] - lo[1]), float(hi[2] - zb))
+    xs, ys, zs = (lo[0], hi[0]), (lo[1], hi[1]), (zb, hi[2])
+    c0, axis, mask = [], [], []
+    for a in range(2):
+        for b in range(2):
+            c0 += [(xs[0], ys[a], zs[b]), (xs[a], ys[0], zs[b]), (xs[a], ys[b], zs[0])]
+            axis += [0, 1, 2]
+            mask += [(1 << (2 + a)) | (1 << (5 - b)), (1 << a) | (1 << (5 - b)),
+                     (1 << a) | (1 << (2 + b))]
+    axis = np.array(axis)
+    return (np.array(c0, dtype=float), axis, np.array(span)[axis], np.array(mask),
+            np.array([xs[0], xs[1], ys[0], ys[1], zs[1], zs[0]], dtype=float))
+
+
 def initial_arrays(setup: Setup):
     """Each plane clipped to the region (scene box and ground), as padded arrays
-    (V (n, w, 3), cnt (n,), labels (n, w)); a plane missing the region has ``cnt`` 0."""
+    (V (n, w, 3), cnt (n,), labels (n, w)); a plane missing the region has ``cnt`` 0.
+
+    Closed form, vectorised over all planes: the polygon's corners are where the plane
+    crosses the region's twelve edges, wound counter-clockwise about the normal by their
+    angle around the centroid; an edge is labelled with the region face both its ends lie
+    on (lowest face number first: a floor lying on the ground keeps box labels, its sides).
+    Corners closer than the merge tolerance (a plane through a box corner hits three edges
+    there) are fused.
+    """
     n = setup.n
-    lo = setup.box_lo.copy()
-    hi = setup.box_hi.copy()
-    centre = 0.5 * (lo + hi)
-    e1, e2 = _basis(setup.N)
-    c = centre[None, :] - ((centre @ setup.N.T) - setup.D)[:, None] * setup.N
-    h = setup.scale
-    V = np.stack([c - h * e1 - h * e2, c + h * e1 - h * e2,
-                  c + h * e1 + h * e2, c - h * e1 + h * e2], axis=1)
-    cnt = np.full(n, 4, dtype=np.int64)
-    lab = np.full((n, 4), P.BOX, dtype=np.int64)
-    planes = [((1, 0, 0), lo[0], P.BOX), ((-1, 0, 0), -hi[0], P.BOX),
-              ((0, 1, 0), lo[1], P.BOX), ((0, -1, 0), -hi[1], P.BOX),
-              ((0, 0, -1), -hi[2], P.BOX)]
-    if setup.ground >= lo[2]:
-        planes.append(((0, 0, 1), setup.ground, P.GROUND))
-    else:
-        planes.append(((0, 0, 1), lo[2], P.BOX))
-    for normal, d, label in planes:
-        V, cnt, lab = _clip_all(V, cnt, lab, np.array(normal, float), d, label, setup.eps)
-    # fuse near-coincident consecutive vertices (a plane through a box corner), per row
-    width = V.shape[1]
+    region = _region_edges(setup)
+    if region is None or n == 0:
+        return np.zeros((n, 3, 3)), np.zeros(n, dtype=np.int64), np.zeros((n, 3), np.int64)
+    c0, axis, length, emask, faces = region
+    N = setup.N
+    # the plane meets edge c0 + t * length * e_axis at t = num / along, with along = n . edge
+    # vector; the hit test is written without dividing (normals may be nearly parallel)
+    na = N[:, axis]
+    sign = np.where(na < 0, -1.0, 1.0)
+    along = np.abs(na) * length[None, :]
+    num = (setup.D[:, None] - N @ c0.T) * sign
+    slack = setup.eps * np.abs(na)                              # eps of length along the edge
+    hit = (along > 0) & (num >= -slack) & (num <= along + slack)
+    t = np.clip(np.where(hit, num, 0.0) / np.where(hit, along, 1.0), 0.0, 1.0)
+    pts = np.repeat(c0[None, :, :], n, axis=0)
+    rows = np.arange(n)[:, None]
+    pts[rows, np.arange(12)[None, :], axis[None, :]] += t * length[None, :]
+    cnt = hit.sum(axis=1)
+    # wind by angle about the centroid, in the (e1, e2) basis of each plane (e1 x e2 = n)
+    e1, e2 = _basis(N)
+    cen = (pts * hit[:, :, None]).sum(axis=1) / np.maximum(cnt, 1)[:, None]
+    rel = pts - cen[:, None, :]
+    ang = np.where(hit, np.arctan2(np.einsum("kvc,kc->kv", rel, e2),
+                                   np.einsum("kvc,kc->kv", rel, e1)), np.inf)
+    order = np.argsort(ang, axis=1, kind="stable")
+    width = max(int(cnt.max()), 3)
+    order = order[:, :width]
+    V = np.take_along_axis(pts, order[:, :, None], axis=1)
+    # faces each corner lies on: its edge's two, and an end face when it is at a corner
+    near = np.abs(V[:, :, :, None] - faces[None, None, None, :].reshape(1, 1, 1, 6))
+    fmask = 1 << np.arange(6)
+    on = np.zeros(V.shape[:2], dtype=np.int64)
+    for f, c in enumerate((0, 0, 1, 1, 2, 2)):
+        on |= np.where(near[:, :, c, f] <= setup.merge, fmask[f], 0)
+    on |= emask[order]
+    lab = _face_labels(on, cnt, setup)
+    # fuse corners closer than the merge tolerance, per row (rare: planes through corners)
     idx = np.arange(width)[None, :]
+    valid = idx < cnt[:, None]
     nxt = np.where(idx + 1 < cnt[:, None], idx + 1, 0)
     gap = np.linalg.norm(np.take_along_axis(V, nxt[:, :, None], axis=1) - V, axis=2)
-    for i in np.nonzero(((gap <= setup.merge) & (idx < cnt[:, None])).any(axis=1))[0].tolist():
+    for i in np.nonzero(((gap <= setup.merge) & valid).any(axis=1))[0].tolist():
         m = int(cnt[i])
-        poly, labs = P.dedupe([tuple(v) for v in V[i, :m].tolist()], lab[i, :m].tolist(),
-                              setup.merge)
-        cnt[i] = len(poly) if len(poly) >= 3 else 0
+        keep = [0]
+        for k in range(1, m):
+            if np.linalg.norm(V[i, k] - V[i, keep[-1]]) > setup.merge:
+                keep.append(k)
+        while len(keep) > 1 and np.linalg.norm(V[i, keep[-1]] - V[i, keep[0]]) <= setup.merge:
+            keep.pop()
+        # a fused corner lies on every face its members lie on
+        groups = np.searchsorted(keep, np.arange(m), side="right") - 1
+        groups[groups < 0] = len(keep) - 1
+        merged = np.zeros(len(keep), dtype=np.int64)
+        np.bitwise_or.at(merged, groups, on[i, :m])
+        cnt[i] = len(keep) if len(keep) >= 3 else 0
         if cnt[i]:
-            V[i, :len(poly)] = poly
-            lab[i, :len(poly)] = labs
+            V[i, :len(keep)] = V[i, keep]
+            on_i = np.zeros(width, dtype=np.int64)
+            on_i[:len(keep)] = merged
+            lab[i] = _face_labels(on_i[None, :], cnt[i:i + 1], setup)[0]
     cnt[cnt < 3] = 0
-    return V, cnt, lab
+    return V, cnt.astype(np.int64), lab
+
+
+def _face_labels(on, cnt, setup: Setup):
+    """Edge labels from corner face masks: the lowest-numbered face both ends lie on."""
+    width = on.shape[1]
+    idx = np.arange(width)[None, :]
+    nxt = np.where(idx + 1 < cnt[:, None], idx + 1, 0)
+    common = on & np.take_along_axis(on, nxt, axis=1)
+    lowest = common & -common                                   # lowest set bit
+    ground_face = setup.ground >= setup.box_lo[2]
+    return np.where((lowest == 32) & ground_face, P.GROUND, P.BOX).astype(np.int64)
 
 
 def initial_polygons(setup: Setup):

@@ -110,7 +110,11 @@ def assemble_arrays(setup, V, cnt, L) -> Mesh:
     _orient(verts, faces, flabels)
 
     box = tuple(fi for fi, labs in enumerate(flabels) if P.BOX in labs)
-    sources = [tuple(_source(l, names) for l in labs) for labs in flabels]
+    # edge label -> source name; labels are faceton indices, and BOX (-1) and GROUND (-2)
+    # index the two entries appended at the end
+    table = list(names) + [_source(P.GROUND, names), _source(P.BOX, names)]
+    assert table[P.BOX] == "" and table[P.GROUND] == "ground"
+    sources = [tuple(map(table.__getitem__, labs)) for labs in flabels]
     return Mesh(verts, [tuple(f) for f in faces], [names[i] for i in owners_idx],
                 box_faces=box, edge_sources=sources, empty=tuple(sorted(empty)))
 

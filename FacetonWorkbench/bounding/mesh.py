@@ -52,7 +52,7 @@ class Mesh:
 
     def __post_init__(self):
         self.vertices = np.asarray(self.vertices, dtype=float).reshape(-1, 3)
-        self.faces = [tuple(int(i) for i in f) for f in self.faces]
+        self.faces = [tuple(map(int, f)) for f in self.faces]
         self.owners = [str(o) for o in self.owners]
         if len(self.faces) != len(self.owners):
             raise ValueError(f"mesh: {len(self.faces)} faces but {len(self.owners)} owners")

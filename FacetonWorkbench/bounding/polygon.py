@@ -61,9 +61,15 @@ def clip(poly, labels, s, new_label, eps, merge):
 
     Consecutive vertices closer than ``merge`` are fused. Returns (poly, labels); a result
     with fewer than three vertices means the polygon vanished.
+
+    The polygons the kernel keeps have no two consecutive vertices closer than ``merge``,
+    so only the places where the clip made new neighbours (around a crossing point, or
+    across dropped vertices) are checked; :func:`dedupe` runs only when one of them is
+    too close. That keeps a clip of a long polygon (a tower's roof) at one pass.
     """
     out = []
     lab = []
+    new = []  # k: out[k] and its successor became neighbours here
     m = len(poly)
     for k in range(m):
         a = poly[k]
@@ -75,13 +81,29 @@ def clip(poly, labels, s, new_label, eps, merge):
                 lab.append(labels[k])
             else:
                 lab.append(new_label)
+        else:
+            new.append(len(out) - 1)  # a dropped vertex: its neighbours meet
         if (sa > eps and sb < -eps) or (sa < -eps and sb > eps):
             b = poly[k + 1 - m]
             w = sa / (sa - sb)
+            new.append(len(out) - 1)
+            new.append(len(out))
             out.append((a[0] + (b[0] - a[0]) * w, a[1] + (b[1] - a[1]) * w,
                         a[2] + (b[2] - a[2]) * w))
             lab.append(new_label if sa > eps else labels[k])
-    return dedupe(out, lab, merge)
+    n = len(out)
+    if n < 2:
+        return out, lab
+    m2 = merge * merge
+    for k in new:
+        a = out[k % n]
+        b = out[(k + 1) % n]
+        dx = a[0] - b[0]
+        dy = a[1] - b[1]
+        dz = a[2] - b[2]
+        if dx * dx + dy * dy + dz * dz <= m2:
+            return dedupe(out, lab, merge)
+    return out, lab
 
 
 def dedupe(poly, labels, merge):

@@ -78,7 +78,9 @@ def close_pairs(points: np.ndarray, radius: float):
     """
     n = len(points)
     size = 1024.0 * radius
-    origin = points.min(axis=0)
+    # half a cell below the lowest point, so that no point lies on a cell wall merely by
+    # being the lowest (the wall look-up below is the expensive part for small inputs)
+    origin = points.min(axis=0) - 0.5 * size
     rel = (points - origin) / size
     cells = np.floor(rel).astype(np.int64)
     keys = _keys(cells)
@@ -122,11 +124,11 @@ def clusters(points: np.ndarray, radius: float) -> np.ndarray:
         return label
     # min-label propagation; chains are short (coincident intersection points), so this
     # converges in a couple of rounds
+    ends = np.concatenate([a, b])
     while True:
         m = np.minimum(label[a], label[b])
         new = label.copy()
-        np.minimum.at(new, a, m)
-        np.minimum.at(new, b, m)
+        np.minimum.at(new, ends, np.concatenate([m, m]))
         new = new[new]
         if np.array_equal(new, label):
             return label

@@ -28,6 +28,8 @@ def chord(poly, s, ux, uy, uz, eps):
     The polygon is closed: a vertex within ``eps`` of the plane belongs to the chord, so a
     polygon that only touches the line along an edge has that edge as its chord.
     """
+    if min(s) > eps or max(s) < -eps:
+        return None  # wholly on one side (the common miss, decided without the loop)
     t0 = math.inf
     t1 = -math.inf
     m = len(poly)

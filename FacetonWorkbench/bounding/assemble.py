@@ -38,22 +38,71 @@ def _source(label, names):
 
 def assemble(setup, polys, labels) -> Mesh:
     """:func:`assemble_arrays` for polygons given as Python lists."""
+    return assemble_arrays(setup, *_padded(setup.n, polys, labels))
+
+
+def assemble_arrays(setup, V, cnt, L) -> Mesh:
+    """Build the mesh from padded polygons: vertices ``V`` (n, w, 3), counts, edge labels."""
+    return _assemble(setup, V, cnt, L)[0]
+
+
+class _Sets:
+    """Several disjoint sets of facetons seen as one scene for :func:`_assemble`: names,
+    planes and ranks concatenated, each set's rank offset so that sets stay in order."""
+
+    def __init__(self, setups):
+        self.setups = list(setups)
+        sizes = [s.n for s in self.setups]
+        self.offsets = np.cumsum([0] + sizes[:-1]).astype(np.int64)
+        self.n = int(sum(sizes))
+        self.names = [nm for s in self.setups for nm in s.names]
+        self.N = np.concatenate([s.N for s in self.setups]).reshape(-1, 3)
+        self.D = np.concatenate([s.D for s in self.setups])
+        self.rank = np.concatenate([s.rank + o for s, o in zip(self.setups, self.offsets)])
+        self.set_of = np.repeat(np.arange(len(sizes)), sizes)
+        merges = {s.merge for s in self.setups}
+        if len(merges) != 1:
+            raise ValueError("assemble_many: the sets must share one region and tolerance")
+        self.merge = merges.pop()
+
+
+def assemble_many(setups, polys, labels) -> list:
+    """One mesh per set, for many disjoint sets at once (the leaves of a group tree).
+
+    ``setups[k]`` describes set k (its own faceton indices, which its ``labels`` use);
+    all sets must share the region and tolerances. The sets are assembled in one
+    vectorised pass, with vertex fusion, T-junctions and orientation kept inside each
+    set, so mesh k is exactly ``assemble(setups[k], polys[k], labels[k])``: the point is
+    to pay numpy's fixed per-call costs once instead of once per set.
+    """
+    if not setups:
+        return []
+    sets = _Sets(setups)
+    allp = [p for ps in polys for p in ps]
+    alll = [[lab + o if lab >= 0 else lab for lab in labs]
+            for ls, o in zip(labels, sets.offsets.tolist()) for labs in ls]
+    return _assemble(sets, *_padded(sets.n, allp, alll), sets=sets)
+
+
+def _padded(n, polys, labels):
     width = max([len(p) for p in polys] + [3])
-    V = np.zeros((setup.n, width, 3))
-    L = np.zeros((setup.n, width), dtype=np.int64)
-    cnt = np.zeros(setup.n, dtype=np.int64)
+    V = np.zeros((n, width, 3))
+    L = np.zeros((n, width), dtype=np.int64)
+    cnt = np.zeros(n, dtype=np.int64)
     for i, (p, l) in enumerate(zip(polys, labels)):
         if len(p) >= 3:
             V[i, :len(p)] = p
             L[i, :len(p)] = l
             cnt[i] = len(p)
-    return assemble_arrays(setup, V, cnt, L)
+    return V, cnt, L
 
 
-def assemble_arrays(setup, V, cnt, L) -> Mesh:
-    """Build the mesh from padded polygons: vertices ``V`` (n, w, 3), counts, edge labels."""
+def _assemble(setup, V, cnt, L, sets: _Sets | None = None) -> list:
+    """The steps of the module docstring; returns one Mesh, or one per set of ``sets``."""
     names = setup.names
     n, width = cnt.shape[0], V.shape[1]
+    nsets = 1 if sets is None else len(sets.setups)
+    set_of = np.zeros(n, dtype=np.int64) if sets is None else sets.set_of
     idx = np.arange(width)[None, :]
     valid = idx < cnt[:, None]
     nxt = np.where(idx + 1 < cnt[:, None], idx + 1, 0)
@@ -62,16 +111,18 @@ def assemble_arrays(setup, V, cnt, L) -> Mesh:
                                   .sum(axis=1), setup.N))
     perimeter = np.where(valid, np.linalg.norm(Vn - V, axis=2), 0.0).sum(axis=1)
     good = (cnt >= 3) & (area > setup.merge * perimeter)
-    empty = [names[i] for i in np.nonzero(~good)[0].tolist()]
+    empty = np.nonzero(~good)[0].tolist()
     rows = np.nonzero(good)[0]
     rows = rows[np.argsort(setup.rank[rows], kind="stable")]
     if len(rows) == 0:
-        return Mesh(np.zeros((0, 3)), [], [], empty=tuple(sorted(empty)))
+        return _split(setup, sets, set_of, np.zeros((0, 3)), np.zeros(0, np.int64), [], [], [],
+                      empty)
 
-    # 1-2. fuse vertices
+    # 1-2. fuse vertices (never across sets)
     vmask = valid[rows]
     flat = V[rows][vmask]
-    lab = clusters(flat, setup.merge)
+    flat_set = np.repeat(set_of[rows], cnt[rows])
+    lab = clusters(flat, setup.merge, None if nsets == 1 else flat_set)
     uniq, inverse = np.unique(lab, return_inverse=True)
     verts = flat[uniq]
     ids = np.full((len(rows), width), -1, dtype=np.int64)
@@ -97,7 +148,7 @@ def assemble_arrays(setup, V, cnt, L) -> Mesh:
         loops = [lp for lp in _split_pinched(out_ids, out_labs)
                  if _wide(verts, lp[0], setup.N[i], setup.merge)]
         if not loops:
-            empty.append(names[i])
+            empty.append(i)
         for ids_, labs_ in loops:
             faces.append(ids_)
             flabels.append(labs_)
@@ -108,15 +159,39 @@ def assemble_arrays(setup, V, cnt, L) -> Mesh:
 
     # 4. orientation
     _orient(verts, faces, flabels)
+    return _split(setup, sets, set_of, verts, flat_set[uniq], faces, flabels, owners_idx, empty)
 
-    box = tuple(fi for fi, labs in enumerate(flabels) if P.BOX in labs)
+
+def _split(setup, sets, set_of, verts, vert_set, faces, flabels, owners_idx, empty) -> list:
+    """Meshes from the assembled arrays: one, or one per set (faces and vertices of a set
+    are contiguous, sets being in order), with names, box faces and edge sources."""
+    names = setup.names
     # edge label -> source name; labels are faceton indices, and BOX (-1) and GROUND (-2)
     # index the two entries appended at the end
     table = list(names) + [_source(P.GROUND, names), _source(P.BOX, names)]
     assert table[P.BOX] == "" and table[P.GROUND] == "ground"
-    sources = [tuple(map(table.__getitem__, labs)) for labs in flabels]
-    return Mesh(verts, [tuple(f) for f in faces], [names[i] for i in owners_idx],
-                box_faces=box, edge_sources=sources, empty=tuple(sorted(empty)))
+    if sets is None:
+        parts = [(0, len(faces), 0, len(verts), 0, empty)]
+    else:
+        face_set = set_of[np.asarray(owners_idx, dtype=np.int64)]
+        nsets = len(sets.setups)
+        fstart = np.searchsorted(face_set, np.arange(nsets + 1))
+        vstart = np.searchsorted(vert_set, np.arange(nsets + 1))
+        empties = [[] for _ in range(nsets)]
+        for i in empty:
+            empties[set_of[i]].append(i)
+        parts = [(int(fstart[k]), int(fstart[k + 1]), int(vstart[k]), int(vstart[k + 1]),
+                  int(sets.offsets[k]), empties[k]) for k in range(nsets)]
+    out = []
+    for f0, f1, v0, v1, o, emp in parts:
+        fl = flabels[f0:f1]
+        box = tuple(fi for fi, labs in enumerate(fl) if P.BOX in labs)
+        sources = [tuple(map(table.__getitem__, labs)) for labs in fl]
+        fs = faces[f0:f1] if v0 == 0 else [[v - v0 for v in f] for f in faces[f0:f1]]
+        out.append(Mesh(verts[v0:v1], [tuple(f) for f in fs],
+                        [names[i] for i in owners_idx[f0:f1]], box_faces=box,
+                        edge_sources=sources, empty=tuple(sorted(names[i] for i in emp))))
+    return out
 
 
 def _split_pinched(ids, labs):

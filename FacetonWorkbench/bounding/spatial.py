@@ -113,13 +113,17 @@ def close_pairs(points: np.ndarray, radius: float):
     return a[keep], b[keep]
 
 
-def clusters(points: np.ndarray, radius: float) -> np.ndarray:
-    """Label each point with the smallest index of its cluster (single linkage at ``radius``)."""
+def clusters(points: np.ndarray, radius: float, group: np.ndarray | None = None) -> np.ndarray:
+    """Label each point with the smallest index of its cluster (single linkage at ``radius``);
+    with ``group`` (an int per point), only points of one group are linked."""
     n = len(points)
     label = np.arange(n)
     if n < 2:
         return label
     a, b = close_pairs(points, radius)
+    if group is not None:
+        same = group[a] == group[b]
+        a, b = a[same], b[same]
     if len(a) == 0:
         return label
     # min-label propagation; chains are short (coincident intersection points), so this

@@ -90,6 +90,7 @@ import heapq
 import math
 import time
 from collections import defaultdict
+from itertools import chain
 from dataclasses import dataclass, field
 from typing import Dict, List, Optional, Sequence, Tuple
 
@@ -320,6 +321,11 @@ class _Context:
         self.eps, self.merge, self.quantum = s.eps, s.merge, s.quantum
         self.Pt = [tuple(x) for x in self.P.tolist()]  # points and normals as tuples
         self.Nt = [tuple(x) for x in self.N.tolist()]
+        # facetons on one plane (normal and offset equal bit for bit) share a plane id
+        _, pid = np.unique(np.concatenate([self.N, self.D[:, None]], axis=1), axis=0,
+                           return_inverse=True)
+        self.plane_id = pid.reshape(-1).astype(np.int64)
+        self.nplanes = int(self.plane_id.max()) + 1 if len(self.plane_id) else 0
         self.stats = defaultdict(float)
 
     def leaf_setup(self, facetons):
@@ -400,12 +406,13 @@ class _Unit:
                       [list(s) if s else [BOX_SOURCE] * len(f)
                        for f, s in zip(mesh.faces, mesh.edge_sources or [()] * len(mesh.faces))])
 
-    def set_mesh(self, V, faces, owner, src, boxes=None):
-        """Install a mesh; ``boxes`` (per-face lo, hi arrays) when the caller has them."""
+    def set_mesh(self, V, faces, owner, src, boxes=None, Va=None):
+        """Install a mesh; ``boxes`` (per-face lo, hi arrays) and ``Va`` (``V`` as an array)
+        when the caller has them."""
         self.V = V if (V and isinstance(V[0], tuple)) else [tuple(v) for v in V]
         self.faces, self.owner, self.src = faces, owner, src
         if faces:
-            Va = np.asarray(self.V, dtype=float)
+            Va = np.asarray(self.V, dtype=float) if Va is None else Va
             self.Va = Va
             if boxes is not None:
                 lo, hi = boxes
@@ -678,6 +685,7 @@ class _Pieces:
         self.subset = subset
         self.other_owner, self.cut_src = other_owner, cut_src
         self.V = list(U.V)
+        self._Va = None
         self.cache: Dict[tuple, int] = {}
         self.breaks: Dict[tuple, List[int]] = defaultdict(list)
         # every face starts as one piece: (ids, labels, sources, face index)
@@ -749,6 +757,16 @@ class _Pieces:
 
     def face_pieces(self, fi):
         return self.by_face[fi]
+
+    def vertex_array(self) -> np.ndarray:
+        """``V`` as an array: the unit's array and the vertices made since (same values)."""
+        if self._Va is None or len(self._Va) != len(self.V):
+            Va = self.U.Va
+            if len(self.V) == len(Va):
+                self._Va = Va
+            else:
+                self._Va = np.concatenate([Va, np.array(self.V[len(Va):], dtype=float).reshape(-1, 3)])
+        return self._Va
 
     def _apply(self, fi, k, by_face, fn):
         """Split the pieces of face ``fi`` (normal ``fn``) that S_k enters by the plane of
@@ -1045,8 +1063,7 @@ class _Graph:
         npieces = len(pieces)
         merge = ctx.merge
         cuts = pc.cuts
-        touch: List[set] = [set() for _ in range(npieces)]
-        self.touch = touch
+        touch_p, touch_k = [], []  # (piece, intersection) contact pairs, as arrays
         adj: List[list] = [[] for _ in range(npieces)]
         self.adj = adj
         self.reached = [False] * npieces
@@ -1055,19 +1072,20 @@ class _Graph:
         self._pairs = (np.zeros(0, dtype=np.int64), np.zeros(0, dtype=np.int64))
         if not npieces:
             self.cent = []
+            self.touch = []
             return
         # every piece edge as arrays: piece, ends (a -> b as wound), cut label (-1: none)
-        L = np.fromiter((len(p[0]) for p in pieces), dtype=np.int64, count=npieces)
+        L = np.array([len(p[0]) for p in pieces], dtype=np.int64)
         E = int(L.sum())
-        ea = np.fromiter((i for p in pieces for i in p[0]), dtype=np.int64, count=E)
-        lk = np.fromiter((l[1] if l[0] == "k" else -1 for p in pieces for l in p[1]),
-                         dtype=np.int64, count=E)
+        ea = np.fromiter(chain.from_iterable([p[0] for p in pieces]), dtype=np.int64, count=E)
+        lk = np.array([l[1] if l[0] == "k" else -1 for l in chain.from_iterable([p[1] for p in pieces])],
+                      dtype=np.int64)
         starts = np.cumsum(L) - L
         nxt = np.arange(1, E + 1)
         nxt[starts + L - 1] = starts
         eb = ea[nxt]
         epi = np.repeat(np.arange(npieces), L)
-        Vn = np.asarray(V, dtype=float)
+        Vn = pc.vertex_array()
         # centroids, summed vertex by vertex in order as _centroid does (add.accumulate is
         # sequential along its axis; + 0.0 as Python's sum, which starts from 0)
         idx = starts[:, None] + np.minimum(np.arange(int(L.max()))[None, :], (L - 1)[:, None])
@@ -1096,36 +1114,47 @@ class _Graph:
         ekey = np.minimum(ea, eb) * nv + np.maximum(ea, eb)
         barriers: Dict[int, set] = {}
         if cuts:
-            # contacts of original edges with the intersections of their face (G8): every
-            # (original edge of a cut face, cut of that face) pair, tested in one go
+            # contacts of original edges with the intersections of their face (G8). An edge
+            # lies on a cut's plane or not whatever the cut: it is tested once per distinct
+            # cutting plane of its face (planes equal bit for bit, so the same arithmetic as
+            # per cut), and only the (edge, cut) pairs on the plane go on
             nf = len(pc.U.faces)
-            fnk = np.zeros(nf, dtype=np.int64)
-            foff = np.zeros(nf, dtype=np.int64)
-            allks = []
-            for fi, ks in pc.face_cuts.items():
-                fnk[fi] = len(ks)
-                foff[fi] = len(allks)
-                allks.extend(ks)
-            allks = np.array(allks, dtype=np.int64)
-            enk = fnk[fo[epi]]
-            rsel = np.nonzero((lk < 0) & (enk > 0))[0]
+            oo = np.asarray(pc.other_owner, dtype=np.int64)
+            cf = np.fromiter((c.fa if pc.side == 0 else c.fb for c in cuts), dtype=np.int64,
+                             count=len(cuts))
+            key = cf * (ctx.nplanes + 1) + ctx.plane_id[oo]
+            order = np.argsort(key, kind="stable")  # cuts by (face, plane)
+            sk = key[order]
+            gst = np.flatnonzero(np.r_[True, sk[1:] != sk[:-1]])  # one group per (face, plane)
+            g_len = np.diff(np.r_[gst, len(sk)])
+            g_first = gst
+            g_plane = oo[order[gst]]
+            g_ks = order
+            fng = np.bincount(cf[order[gst]], minlength=nf)  # per face: its planes, first one
+            fgo = np.cumsum(fng) - fng
+            eng = fng[fo[epi]]
+            rsel = np.nonzero((lk < 0) & (eng > 0))[0]
             if len(rsel):
-                nk = enk[rsel]
-                rows = np.repeat(rsel, nk)
-                first = np.cumsum(nk) - nk
-                kk = allks[np.arange(len(rows)) - np.repeat(first, nk) + np.repeat(foff[fo[epi[rsel]]], nk)]
-                o = np.asarray(pc.other_owner, dtype=np.int64)[kk]
+                ng = eng[rsel]
+                rows = np.repeat(rsel, ng)
+                first = np.cumsum(ng) - ng
+                gg = np.arange(len(rows)) - np.repeat(first, ng) + np.repeat(fgo[fo[epi[rsel]]], ng)
+                o = g_plane[gg]
                 n, d = ctx.N[o], ctx.D[o]
                 ra, rb = ea[rows], eb[rows]
                 on = (np.abs(np.einsum("ij,ij->i", Vn[ra], n) - d) <= merge) & \
                      (np.abs(np.einsum("ij,ij->i", Vn[rb], n) - d) <= merge)
                 sel = np.nonzero(on)[0]
                 if len(sel):
-                    rows, kk = rows[sel], kk[sel]
-                    over, within = on_cuts(ra[sel], rb[sel], kk)
+                    rows, gg = rows[sel], gg[sel]
+                    nk = g_len[gg]
+                    first = np.cumsum(nk) - nk
+                    kk = g_ks[np.arange(int(nk.sum())) - np.repeat(first, nk) + np.repeat(g_first[gg], nk)]
+                    rows = np.repeat(rows, nk)
+                    over, within = on_cuts(ea[rows], eb[rows], kk)
                     rows, kk, within = rows[over], kk[over], within[over]
-                    for pi, k in zip(epi[rows].tolist(), kk.tolist()):
-                        touch[pi].add(k)
+                    touch_p.append(epi[rows])
+                    touch_k.append(kk)
                     # a seam (an edge between two faces of one faceton) within S: a barrier
                     for key, k in zip(ekey[rows[within]].tolist(), kk[within].tolist()):
                         s = barriers.get(key)
@@ -1156,14 +1185,27 @@ class _Graph:
                 first = np.cumsum(nk) - nk
                 kk = gflat[np.arange(len(rows)) - np.repeat(first, nk) + np.repeat(goff[k0], nk)]
                 over, within = on_cuts(ea[rows], eb[rows], kk)
-                for pi, k in zip(epi[rows[over]].tolist(), kk[over].tolist()):
-                    touch[pi].add(k)
+                touch_p.append(epi[rows[over]])
+                touch_k.append(kk[over])
                 for key in set(ekey[csel].tolist()):
                     if key not in barriers:
                         barriers[key] = set()
                 w = over & within
                 for key, k in zip(ekey[rows[w]].tolist(), kk[w].tolist()):
                     barriers[key].add(k)
+        # touch[p]: the intersections piece p touches, each once
+        touch = [()] * npieces
+        if touch_p:
+            K1 = len(cuts)
+            both = np.unique(np.concatenate(touch_p) * K1 + np.concatenate(touch_k))
+            tp, tk = both // K1, (both % K1).tolist()
+            ends = np.cumsum(np.bincount(tp, minlength=npieces)).tolist()
+            b0 = 0
+            for pi, b1 in enumerate(ends):
+                if b1 > b0:
+                    touch[pi] = tk[b0:b1]
+                b0 = b1
+        self.touch = touch
         # adjacency over shared edges; an edge within several intersections on one line (one
         # plane, several faces) is one barrier: closed when the other unit arrived at any
         order = np.argsort(ekey, kind="stable")
@@ -1373,7 +1415,7 @@ def _rebuild(U: _Unit, pc: _Pieces, keep):
         lo.append(np.array(plo))
         hi.append(np.array(phi))
     U.set_mesh(pc.V, faces, owner, src,
-               (np.concatenate(lo), np.concatenate(hi)) if lo else None)
+               (np.concatenate(lo), np.concatenate(hi)) if lo else None, pc.vertex_array())
 
 
 # ------------------------------------------------------------------------------------------
@@ -1486,28 +1528,48 @@ def _t_junctions(ctx, verts, faces, srcs, lines):
     for fi, f in enumerate(faces):
         for v in f:
             v2f[v].append(fi)
-    seen = set()
-    same = set()  # lines given twice, bit for bit (cuts of one pair of planes): one key
+    # one key per line: lines given twice bit for bit (cuts of one pair of planes) are
+    # dropped first, then lines equal within the tolerances (direction to 1e-9, the foot
+    # of the origin to ``tol``), whichever way their direction points
+    same = set()
+    X0, U = [], []
     for x0, u in lines:
         raw = (x0.tobytes(), u.tobytes())
-        if raw in same:
-            continue
-        same.add(raw)
-        k = int(np.argmax(np.abs(u)))
-        if u[k] < 0:
-            u = -u  # one key per line, whichever way its direction points
-        key = (tuple(np.round(u / 1e-9).tolist()), tuple(np.round((x0 - u * (u @ x0)) / tol).tolist()))
-        if key in seen:
-            continue
-        seen.add(key)
-        w = verts - x0
-        t = w @ u
-        off = w - t[:, None] * u
-        on = np.nonzero(np.einsum("ij,ij->i", off, off) <= tol * tol)[0]
-        if len(on) < 3:
-            continue
-        onset = set(on.tolist())
-        tv = {int(v): float(t[v]) for v in on}
+        if raw not in same:
+            same.add(raw)
+            X0.append(x0)
+            U.append(u)
+    X0, U = np.array(X0), np.array(U)
+    k = np.argmax(np.abs(U), axis=1)
+    U = np.where((U[np.arange(len(U)), k] < 0)[:, None], -U, U)
+    ux = np.matmul(U[:, None, :], X0[:, :, None])[:, 0, 0]  # u @ x0, row by row
+    kd = np.round(U / 1e-9).tolist()
+    kx = np.round((X0 - U * ux[:, None]) / tol).tolist()
+    seen = set()
+    keep = []
+    for i in range(len(U)):
+        key = (tuple(kd[i]), tuple(kx[i]))
+        if key not in seen:
+            seen.add(key)
+            keep.append(i)
+    # the vertices on each line (within tol) and their positions along it, for all lines
+    # in a few batches (the same arithmetic as line by line)
+    on_lines = []
+    step = max(1, 200000 // max(1, len(verts)))
+    for c in range(0, len(keep), step):
+        sel = keep[c:c + step]
+        W = verts[None, :, :] - X0[sel][:, None, :]
+        T = np.matmul(W, U[sel][:, :, None])[:, :, 0]
+        off = W - T[:, :, None] * U[sel][:, None, :]
+        D2 = np.einsum("lij,lij->li", off, off)
+        for r in range(len(sel)):
+            on = np.nonzero(D2[r] <= tol * tol)[0]
+            if len(on) >= 3:
+                on_lines.append((on, T[r]))
+    for on, t in on_lines:
+        onl = on.tolist()
+        onset = set(onl)
+        tv = dict(zip(onl, t[on].tolist()))
         cand = sorted({fi for v in onset for fi in v2f[v]})
         for fi in cand:
             f = faces[fi]

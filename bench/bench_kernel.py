@@ -24,6 +24,7 @@ import numpy as np  # noqa: E402
 
 from FacetonWorkbench.bounding import bound  # noqa: E402
 from FacetonWorkbench.bounding import kernel  # noqa: E402
+from FacetonWorkbench.bounding.assemble import assemble, assemble_arrays  # noqa: E402
 from scenes import room_block, tangent_polytope  # noqa: E402
 
 
@@ -44,6 +45,37 @@ def naive(facetons):
     for i, j in zip(ii.tolist(), jj.tolist()):
         state.process(i, j)
     return state
+
+
+def stages(facetons, repeat=20):
+    """Best time of each stage of ``bound`` (times in s), run as kernel.bound_setup does."""
+    fs = kernel.validate(facetons)
+    out = {"setup": best_of(lambda: kernel.Setup(fs, 0.0, None), repeat)}
+    setup = kernel.Setup(fs, 0.0, None)
+    small = setup.n <= kernel.ALL_PAIRS_MAX
+    init = kernel.initial_polygons if small else kernel.initial_arrays
+    out["initial"] = best_of(lambda: init(setup), repeat)
+    first = init(setup)
+    result = {}
+
+    def loop():
+        st = {"screened": 0, "candidates": 0, "cuts": 0, "bands": 0, "rounds": 0}
+        if small:
+            state = kernel.ListState(setup, *first)
+            state.run(*kernel._all_pairs(setup), st)
+        else:
+            state = kernel.State(setup, arrays=first)
+            kernel._banded(state, st)
+        result.update(state=state, cuts=st["cuts"])
+    out["loop"] = best_of(loop, repeat)
+    state = result["state"]
+    if small:
+        out["assembly"] = best_of(lambda: assemble(setup, state.polys, state.labels), repeat)
+    else:
+        out["assembly"] = best_of(lambda: assemble_arrays(setup, state.V, state.cnt, state.L),
+                                  repeat)
+    out["cuts"] = result["cuts"]
+    return out
 
 
 def qhull(facetons, centre):
@@ -97,6 +129,15 @@ def main():
         mesh = bound(fs)
         closed = sum(1 for s in mesh.shells if s.closed)
         print(f"{len(fs):>6} {tk * 1e3:>10.2f} {tn * 1e3:>9.1f} {tn / tk:>11.1f}x {closed:>7}/{len(mesh.shells)}")
+    print("(d) where the time goes (polytopes; best of 20 per stage)")
+    print(f"{'N':>6} {'setup':>7} {'initial':>8} {'pairs+loop':>11} {'assembly':>9} {'cuts':>5} "
+          f"{'loop us/cut':>11}")
+    for n in (10, 30, 300):
+        fs, _ = tangent_polytope(n, seed=1)
+        st = stages(fs)
+        print(f"{n:>6} " + " ".join(f"{st[k] * 1e3:>{w}.2f}" for k, w in
+                                      (("setup", 7), ("initial", 8), ("loop", 11), ("assembly", 9)))
+              + f" {st['cuts']:>5} {st['loop'] / st['cuts'] * 1e6:>11.1f}")
     if not quick:
         print("(c) city block, separate process")
         out = subprocess.run([sys.executable, __file__, "--city-child"], capture_output=True,

@@ -680,7 +680,7 @@ def _run_pairs(state: State, ii, jj, dist, stats):
     ii, jj = _canonical(state.s, ii, jj)
     total = len(ii)
     start = 0
-    chunk = 32 if state.s.n <= ALL_PAIRS_MAX else 256
+    chunk = 32 if state.s.n <= ALL_PAIRS_MAX else 512
     while start < total:
         stop = min(total, start + chunk)
         passed = _screen(state, ii[start:stop], jj[start:stop], dist[start:stop])

@@ -98,6 +98,10 @@ import numpy as np
 
 from . import kernel as K
 from .assemble import assemble
+try:
+    from .assemble import assemble_many
+except ImportError:  # an older kernel: one assembly per leaf
+    assemble_many = None
 from .faceton import Faceton
 from .mesh import Mesh
 from .spatial import clusters
@@ -347,7 +351,8 @@ def _plain_batch(ctx: _Context, sets: List[List[Faceton]]) -> List[Mesh]:
     each set are processed in its own order (distance, then geometric rank: the global
     rank orders a set's facetons as its own rank does), so every mesh is the one
     :func:`_plain_in_region` gives. Uses the kernel's list-based loop when it has one,
-    otherwise bounds the sets one by one."""
+    otherwise bounds the sets one by one; the meshes are assembled by the kernel's
+    ``assemble_many`` (one vectorised pass, each mesh exactly its own ``assemble``)."""
     if len(sets) < 2 or not hasattr(K, "ListState") or sum(len(x) for x in sets) > 4000 \
             or max(len(x) for x in sets) > K.ALL_PAIRS_MAX:
         return [_plain_in_region(ctx, x) for x in sets]
@@ -371,14 +376,15 @@ def _plain_batch(ctx: _Context, sets: List[List[Faceton]]) -> List[Mesh]:
         dq = np.rint(dist / setup.quantum).astype(np.int64)
         order = K._order(setup, ii, jj, dq)
         state.run(ii[order], jj[order], dist[order], defaultdict(int))
-    out = []
+    subs, sps, sls = [], [], []
     for x, o in zip(sets, starts):
-        sub = ctx.leaf_setup(x)
         n = len(x)
-        sp = state.polys[o:o + n]
-        sl = [[l - o if l >= 0 else l for l in labs] for labs in state.labels[o:o + n]]
-        out.append(assemble(sub, sp, sl))
-    return out
+        subs.append(ctx.leaf_setup(x))
+        sps.append(state.polys[o:o + n])
+        sls.append([[l - o if l >= 0 else l for l in labs] for labs in state.labels[o:o + n]])
+    if assemble_many is not None:  # the kernel's one pass for all sets, each exactly assemble
+        return assemble_many(subs, sps, sls)
+    return [assemble(sub, sp, sl) for sub, sp, sl in zip(subs, sps, sls)]
 
 
 # ------------------------------------------------------------------------------------------

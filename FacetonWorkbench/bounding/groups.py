@@ -451,9 +451,9 @@ class _Unit:
             if not nf:
                 self._comp = []
                 return self._comp
-            L = np.fromiter((len(f) for f in faces), dtype=np.int64, count=nf)
+            L = np.fromiter(map(len, faces), dtype=np.int64, count=nf)
             E = int(L.sum())
-            a = np.fromiter((i for f in faces for i in f), dtype=np.int64, count=E)
+            a = np.fromiter(chain.from_iterable(faces), dtype=np.int64, count=E)
             starts = np.cumsum(L) - L
             nxt = np.arange(1, E + 1)
             nxt[starts + L - 1] = starts
@@ -593,12 +593,12 @@ class _Cut:
         self.ut = tuple(u.tolist())
 
     @classmethod
-    def made(cls, fa, fb, x0, u, t0, t1, mid, A, B):
-        """A cut whose midpoint and ends (lists) were computed by the caller."""
+    def made(cls, fa, fb, x0, u, t0, t1, mid, A, B, ut):
+        """A cut whose midpoint, ends and direction (lists) were computed by the caller."""
         c = cls.__new__(cls)
         c.fa, c.fb, c.x0, c.u, c.t0, c.t1 = fa, fb, x0, u, t0, t1
         c.key, c.A, c.B = tuple(mid), tuple(A), tuple(B)
-        c.ut = tuple(u.tolist())
+        c.ut = tuple(ut)
         return c
 
 
@@ -613,8 +613,8 @@ def _padded(U: _Unit) -> np.ndarray:
 def _padded_ids(faces) -> np.ndarray:
     """Vertex ids of ``faces`` as an (F, cap) array, each face padded with its last vertex."""
     nf = len(faces)
-    L = np.fromiter((len(f) for f in faces), dtype=np.int64, count=nf)
-    flat = np.fromiter((i for f in faces for i in f), dtype=np.int64, count=int(L.sum()))
+    L = np.fromiter(map(len, faces), dtype=np.int64, count=nf)
+    flat = np.fromiter(chain.from_iterable(faces), dtype=np.int64, count=int(L.sum()))
     starts = np.cumsum(L) - L
     return flat[starts[:, None] + np.minimum(np.arange(int(L.max()))[None, :], (L - 1)[:, None])]
 
@@ -671,15 +671,15 @@ def _find_cuts(ctx: _Context, A: _Unit, B: _Unit) -> List[_Cut]:
     x0 = (((da[hit] - db[hit] * c) / det)[:, None] * na[hit]
           + ((db[hit] - da[hit] * c) / det)[:, None] * nb[hit])
     # the cuts' points, as _Cut computes them one by one, for all at once
-    hl = hit.tolist()
-    base = np.array([float(u[k] @ x0[j]) for j, k in enumerate(hl)])
     uh, th0, th1 = u[hit], t0[hit], t1[hit]
+    base = np.matmul(uh[:, None, :], x0[:, :, None])[:, 0, 0]  # u @ x0 row by row, as 1-D @
     mid = (x0 + uh * (0.5 * (th0 + th1) - base)[:, None]).tolist()
     pa = (x0 + uh * (th0 - base)[:, None]).tolist()
     pb = (x0 + uh * (th1 - base)[:, None]).tolist()
-    return [_Cut.made(f, g, x0[j], u[k], s0, s1, m_, a_, b_)
-            for j, (k, f, g, s0, s1, m_, a_, b_) in enumerate(zip(
-                hl, ia[hit].tolist(), ib[hit].tolist(), th0.tolist(), th1.tolist(), mid, pa, pb))]
+    return [_Cut.made(f, g, x, uu, s0, s1, m_, a_, b_, ut)
+            for f, g, x, uu, s0, s1, m_, a_, b_, ut in zip(
+                ia[hit].tolist(), ib[hit].tolist(), x0, uh, th0.tolist(), th1.tolist(), mid, pa, pb,
+                uh.tolist())]
 
 
 class _Pieces:
@@ -1098,7 +1098,7 @@ class _Graph:
         acc = np.add.accumulate(Vn[ea[idx]], axis=1)[np.arange(npieces), L - 1] + 0.0
         C = acc / L[:, None]
         self.cent = [tuple(c) for c in C.tolist()]
-        fo = np.fromiter((p[3] for p in pieces), dtype=np.int64, count=npieces)
+        fo = np.array([p[3] for p in pieces], dtype=np.int64)
         if cuts:
             UT = np.array([c.ut for c in cuts], dtype=float)
             T0 = np.array([c.t0 for c in cuts], dtype=float)

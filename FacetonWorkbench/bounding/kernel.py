@@ -40,6 +40,8 @@ r the largest distance from a faceton's point to its polygon's vertices, and eac
 must pass within r of the other's point. Polygons only shrink, so once a test fails it
 fails for good, and the result is the same as processing every pair in order.
 
+* The initial polygons come in closed form for all planes at once (each plane against
+  the region's twelve edges), not by clipping: see :func:`initial_arrays`.
 * Small scenes (up to ``ALL_PAIRS_MAX`` facetons) run every pair through those reach
   tests in plain Python (:class:`ListState`): below a few hundred pairs numpy's per-call
   overhead costs more than the arithmetic it would vectorise.

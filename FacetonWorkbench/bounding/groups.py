@@ -135,19 +135,22 @@ def _bbox(pts):
 
 
 def _centroid(pts):
+    """Mean of the points, summed in order from 0 (as ``sum`` does on Python 3.11)."""
+    s0 = s1 = s2 = 0.0
+    for p0, p1, p2 in pts:
+        s0 += p0
+        s1 += p1
+        s2 += p2
     m = len(pts)
-    return (sum(p[0] for p in pts) / m, sum(p[1] for p in pts) / m, sum(p[2] for p in pts) / m)
+    return (s0 / m, s1 / m, s2 / m)
 
 
 def _inward(pts, n):
     """Per edge k of a convex polygon: (p_k, unit in-plane normal pointing inside)."""
     c0, c1, c2 = _centroid(pts)
     n0, n1, n2 = n
-    m = len(pts)
     out = []
-    for k in range(m):
-        p = pts[k]
-        q = pts[k + 1] if k + 1 < m else pts[0]
+    for p, q in zip(pts, pts[1:] + pts[:1]):
         p0, p1, p2 = p
         e0, e1, e2 = q[0] - p0, q[1] - p1, q[2] - p2
         w0, w1, w2 = n1 * e2 - n2 * e1, n2 * e0 - n0 * e2, n0 * e1 - n1 * e0  # n x (q - p)
@@ -1429,24 +1432,32 @@ def _rebuild(U: _Unit, pc: _Pieces, keep):
 # ------------------------------------------------------------------------------------------
 def _assemble(ctx: _Context, units: List[_Unit], lines) -> Mesh:
     merge = ctx.merge
-    V_all, faces, owners, srcs = [], [], [], []
+    # the units' used vertices, numbered in order of first use (unit by unit, face by face)
+    parts, faces, owners, srcs = [], [], [], []
+    nv = 0
     for U in units:
-        remap: Dict[int, int] = {}
-        for f, o, s in zip(U.faces, U.owner, U.src):
-            g = []
-            for i in f:
-                j = remap.get(i)
-                if j is None:
-                    j = remap[i] = len(V_all)
-                    V_all.append(U.V[i])
-                g.append(j)
-            faces.append(g)
+        if not U.faces:
+            continue
+        L = np.fromiter(map(len, U.faces), dtype=np.int64, count=len(U.faces))
+        flat_ids = np.fromiter(chain.from_iterable(U.faces), dtype=np.int64, count=int(L.sum()))
+        uq, first, inv_u = np.unique(flat_ids, return_index=True, return_inverse=True)
+        order_u = np.argsort(first, kind="stable")   # unique ids by first use
+        rank_u = np.empty(len(uq), dtype=np.int64)
+        rank_u[order_u] = np.arange(len(uq))
+        parts.append(U.Va[uq[order_u]])
+        new_ids = (rank_u[inv_u.reshape(-1)] + nv).tolist()
+        b = 0
+        for f, o, s_ in zip(U.faces, U.owner, U.src):
+            e = b + len(f)
+            faces.append(new_ids[b:e])
             owners.append(o)
-            srcs.append(list(s))
+            srcs.append(list(s_))
+            b = e
+        nv += len(uq)
     group_names = sorted({ctx.names[k] for U in units for k in _unit_facetons(U)})
     if not faces:
         return Mesh(np.zeros((0, 3)), [], [], empty=tuple(group_names))
-    flat = np.asarray(V_all, dtype=float)
+    flat = np.concatenate(parts)
     lab = clusters(flat, merge)
     uniq, inverse = np.unique(lab, return_inverse=True)
     verts = flat[uniq]
@@ -1454,13 +1465,14 @@ def _assemble(ctx: _Context, units: List[_Unit], lines) -> Mesh:
     out_f, out_o, out_s = [], [], []
     vt = [tuple(v) for v in verts.tolist()]
     for f, o, s in zip(faces, owners, srcs):
-        for ids, ss in _clean([inv[i] for i in f], s, vt, ctx.N[o], merge):
+        for ids, ss in _clean([inv[i] for i in f], s, vt, ctx.Nt[o], merge):
             out_f.append(ids); out_o.append(o); out_s.append(ss)
     _t_junctions(ctx, verts, out_f, out_s, lines)
     _merge_coplanar(ctx, verts, out_f, out_o, out_s)
     # canonical order: by owner rank, then by smallest vertex (lexicographic)
-    order = sorted(range(len(out_f)), key=lambda i: (int(ctx.rank[out_o[i]]),
-                                                     tuple(verts[out_f[i]].min(axis=0).tolist())))
+    low = verts[_padded_ids(out_f)].min(axis=1).tolist()  # each face's smallest corner
+    rk = ctx.rank[np.asarray(out_o, dtype=np.int64)].tolist()
+    order = sorted(range(len(out_f)), key=lambda i: (rk[i], tuple(low[i])))
     out_f = [out_f[i] for i in order]
     out_o = [out_o[i] for i in order]
     out_s = [out_s[i] for i in order]

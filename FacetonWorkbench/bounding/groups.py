@@ -87,6 +87,7 @@ result is what G6 says, not what a user may want; see ``docs/groups.md``.
 from __future__ import annotations
 
 import heapq
+from bisect import bisect_left, bisect_right
 import math
 import time
 from collections import defaultdict
@@ -944,12 +945,14 @@ class _Pieces:
             return
         V = self.V
         merge = self.ctx.merge
-        info = {}  # per line: direction, tolerance, (position, vertex) of its vertices
+        # per line: direction, tolerance, (position, vertex) of its vertices sorted, and
+        # the positions alone (for bisection)
+        info = {}
         for lab, br in breaks.items():
             u = tuple(np.asarray(self._direction(lab), float).tolist())
             u0, u1, u2 = u
-            info[lab] = (u, merge * _norm(u),
-                         [(V[x][0] * u0 + V[x][1] * u1 + V[x][2] * u2, x) for x in br])
+            proj = sorted([(V[x][0] * u0 + V[x][1] * u1 + V[x][2] * u2, x) for x in br])
+            info[lab] = (u, merge * _norm(u), proj, [tx for tx, _ in proj])
         keys = breaks.keys()
         inw = self._inw
         for pi, piece in enumerate(self.pieces):
@@ -966,16 +969,20 @@ class _Pieces:
                 inf = info.get(lab)
                 if inf is None:
                     continue
-                (u0, u1, u2), tol, proj = inf
+                (u0, u1, u2), tol, proj, ts = inf
                 pa, pb = V[a], V[b]
                 ta = pa[0] * u0 + pa[1] * u1 + pa[2] * u2
                 tb = pb[0] * u0 + pb[1] * u1 + pb[2] * u2
                 lo, hi = (ta, tb) if ta < tb else (tb, ta)
-                inner = [(tx, x) for tx, x in proj if x != a and x != b and lo + tol < tx < hi - tol]
+                # the vertices with lo + tol < position < hi - tol, in order along the line
+                j0, j1 = bisect_right(ts, lo + tol), bisect_left(ts, hi - tol)
+                if j0 >= j1:
+                    continue
+                inner = [(tx, x) for tx, x in proj[j0:j1]
+                         if x != a and x != b and _off_segment2(pa, pb, V[x]) <= merge * merge]
                 if inner:
-                    inner = [(tx, x) for tx, x in inner if _off_segment2(pa, pb, V[x]) <= merge * merge]
-                if inner:
-                    inner.sort(reverse=ta > tb)
+                    if ta > tb:
+                        inner.reverse()
                     last = ta
                     for tx, x in inner:
                         if abs(tx - last) <= tol:

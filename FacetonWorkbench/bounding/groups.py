@@ -906,23 +906,23 @@ class _Pieces:
             ta = pa[0] * u0 + pa[1] * u1 + pa[2] * u2
             tb = pb[0] * u0 + pb[1] * u1 + pb[2] * u2
             lo, hi = (ta, tb) if ta < tb else (tb, ta)
-            for t in uniq:
-                if lo + merge < t < hi - merge:
-                    key = (lab, "end", int(round(t / merge)))
-                    if key in cache:
-                        continue
-                    # a vertex already made on this line there (by a crossing cut) is
-                    # inserted into this edge by _insert_breaks
-                    br = breaks.get(lab, ())
-                    if any(abs(V[x][0] * u0 + V[x][1] * u1 + V[x][2] * u2 - t) <= merge for x in br):
-                        continue
-                    w = (t - ta) / (tb - ta)
-                    x = (pa[0] + (pb[0] - pa[0]) * w, pa[1] + (pb[1] - pa[1]) * w,
-                         pa[2] + (pb[2] - pa[2]) * w)
-                    vid = len(V)
-                    V.append(x)
-                    cache[key] = vid
-                    breaks[lab].append(vid)
+            # the ends with lo + merge < t < hi - merge (uniq is sorted)
+            for t in uniq[bisect_right(uniq, lo + merge):bisect_left(uniq, hi - merge)]:
+                key = (lab, "end", int(round(t / merge)))
+                if key in cache:
+                    continue
+                # a vertex already made on this line there (by a crossing cut) is
+                # inserted into this edge by _insert_breaks
+                br = breaks.get(lab, ())
+                if any(abs(V[x][0] * u0 + V[x][1] * u1 + V[x][2] * u2 - t) <= merge for x in br):
+                    continue
+                w = (t - ta) / (tb - ta)
+                x = (pa[0] + (pb[0] - pa[0]) * w, pa[1] + (pb[1] - pa[1]) * w,
+                     pa[2] + (pb[2] - pa[2]) * w)
+                vid = len(V)
+                V.append(x)
+                cache[key] = vid
+                breaks[lab].append(vid)
 
     def _direction(self, lab):
         if lab[0] == "e":

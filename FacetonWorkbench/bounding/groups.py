@@ -1594,7 +1594,10 @@ def _t_junctions(ctx, verts, faces, srcs, lines):
     for on, t in on_lines:
         onl = on.tolist()
         onset = set(onl)
-        tv = dict(zip(onl, t[on].tolist()))
+        tl = t[on].tolist()
+        tv = dict(zip(onl, tl))
+        along = sorted(zip(tl, onl))  # (position, vertex) in order along the line
+        ts = [x for x, _ in along]
         cand = sorted({fi for v in onset for fi in v2f[v]})
         for fi in cand:
             f = faces[fi]
@@ -1608,10 +1611,11 @@ def _t_junctions(ctx, verts, faces, srcs, lines):
                 if a in onset and b in onset:
                     ta, tb = tv[a], tv[b]
                     lo, hi = min(ta, tb), max(ta, tb)
-                    inner = [(tv[v], v) for v in onset
-                             if v not in fset and lo + tol < tv[v] < hi - tol]
+                    inner = [(x, v) for x, v in along[bisect_right(ts, lo + tol):bisect_left(ts, hi - tol)]
+                             if v not in fset]
                     if inner:
-                        inner.sort(reverse=ta > tb)
+                        if ta > tb:
+                            inner.reverse()
                         for _, v in inner:
                             new_f.append(v); new_s.append(srcs[fi][k])
                         changed = True

@@ -790,13 +790,24 @@ class _Pieces:
         A, B = c.A, c.B
         slo0, slo1, slo2 = self.slo[k]
         shi0, shi1, shi2 = self.shi[k]
+        a0, a1, a2 = 0.5 * abs(n0), 0.5 * abs(n1), 0.5 * abs(n2)
+        half = 0.5 * eps
         out = []
         V, box, pieces, inw = self.V, self.box, self.pieces, self._inw
         for pi in by_face[fi]:
             lo, hi = box[pi]
+            l0, l1, l2 = lo
+            h0, h1, h2 = hi
             # S can only enter a piece whose bounding box it meets
-            if (lo[0] > shi0 or lo[1] > shi1 or lo[2] > shi2 or
-                    hi[0] < slo0 or hi[1] < slo1 or hi[2] < slo2):
+            if (l0 > shi0 or l1 > shi1 or l2 > shi2 or
+                    h0 < slo0 or h1 < slo1 or h2 < slo2):
+                out.append(pi)
+                continue
+            # a box on one side of the plane beyond eps / 2 holds a piece that the side test
+            # below skips (its vertices' distances are within the box's, up to rounding)
+            sc = ((l0 + h0) * n0 + (l1 + h1) * n1 + (l2 + h2) * n2) * 0.5 - d
+            r = (h0 - l0) * a0 + (h1 - l1) * a1 + (h2 - l2) * a2
+            if sc + r <= half or sc - r >= -half:
                 out.append(pi)
                 continue
             ids, labs, srcs, _ = pieces[pi]

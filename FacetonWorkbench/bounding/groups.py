@@ -409,6 +409,7 @@ class _Unit:
         self.name = name
         self.loose = loose
         self.kernels = sorted(kernels, key=lambda i: int(ctx.rank[i]))
+        self._inw_cache: Dict[tuple, list] = {}
         self.kp = ctx.P[self.kernels]
         self.rank = int(ctx.rank[self.kernels[0]])
         self.set_mesh(mesh.vertices.tolist(), [list(f) for f in mesh.faces],
@@ -438,6 +439,16 @@ class _Unit:
         self._comp = None
         self._padded = None
         self._boxl = None
+
+    def inward(self, ids, pts, n):
+        """:func:`_inward` of the polygon ``ids`` (points ``pts``) with its owner's normal
+        ``n``, kept for the unit's lifetime: vertex ids never change their coordinates (new
+        vertices are appended), so a face left as it was by a pair is not redone."""
+        key = (n, tuple(ids))
+        w = self._inw_cache.get(key)
+        if w is None:
+            w = self._inw_cache[key] = _inward(pts, n)
+        return w
 
     def box_lists(self):
         """Per-face bounding boxes as lists of tuples (lo, hi), computed once per mesh."""
@@ -818,7 +829,7 @@ class _Pieces:
                 continue
             w = inw.get(pi)
             if w is None:
-                w = inw[pi] = _inward(pts, fn)
+                w = inw[pi] = self.U.inward(ids, pts, fn)
             if not _enters_inward(w, A, B, m):
                 out.append(pi)
                 continue
@@ -1327,10 +1338,11 @@ def _seeds(ctx: _Context, U: _Unit, pc: _Pieces, gr: _Graph):
     inw = pc._inw  # inward normals per piece, where splitting computed them
 
     def dist(p, pi, n):
-        pts = [V[i] for i in pc.pieces[pi][0]]
+        ids = pc.pieces[pi][0]
+        pts = [V[i] for i in ids]
         w = inw.get(pi)
         if w is None:
-            w = inw[pi] = _inward(pts, n)
+            w = inw[pi] = U.inward(ids, pts, n)
         return _point_poly_dist(p, pts, n, w)
 
     def piece_of(f, cand):

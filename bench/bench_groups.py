@@ -8,7 +8,7 @@ in a custom group, one per room (four rooms get a second one). Total 220 faceton
 
 Printed: the time of ``bound(tree)``, the share spent in group work (segmentation,
 propagation, assembly) and in the leaves (plain kernel on each leaf group and on the loose
-facetons), and the baseline: the same 220 facetons bounded plain, ungrouped. The ratio is
+facetons), the group work by stage (wall clock, one run), and the baseline: the same 220 facetons bounded plain, ungrouped. The ratio is
 group tree / plain. Target: <= 50 ms for the tree on this machine.
 
 Run: /usr/bin/python3 bench/bench_groups.py [--repeat N]
@@ -103,6 +103,13 @@ def main():
     print(f"share of the tree run: group work {stats['group_seconds'] / total:.0%}, "
           f"leaves (plain kernel) {stats['leaf_seconds'] / total:.0%}, "
           f"rest {(total - stats['group_seconds'] - stats['leaf_seconds']) / total:.0%}")
+    # where the group work goes (wall clock, the same run as the shares above)
+    names = [("find_cuts", "finding the intersections"), ("split", "splitting (pieces, ends, breaks)"),
+             ("graph", "piece graph"), ("flood", "seeds and propagation"),
+             ("rebuild", "rebuilding unit meshes"), ("assembly", "assembling group meshes")]
+    print("group work by stage: " + ", ".join(
+        f"{label} {stats.get('stage_' + key, 0.0) * 1e3:.1f} ms" for key, label in names)
+        + f"; leaves {stats['leaf_seconds'] * 1e3:.1f} ms")
     print(f"groups bounded {int(stats['groups'])}, unit pairs {int(stats['unit_pairs'])}, "
           f"intersecting {int(stats['intersecting_pairs'])}, intersections {int(stats['intersections'])}, "
           f"fronts closed {int(stats.get('closed_fronts', 0))} / open {int(stats.get('open_fronts', 0))}")

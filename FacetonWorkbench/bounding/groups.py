@@ -514,7 +514,10 @@ def bound_group(root: Group, ground: float = 0.0, margin: float | None = None,
 
     ``ground`` and ``margin`` mean what they mean for plain facetons and apply to the whole
     tree. ``stats`` (optional dict) receives counters: groups bounded, unit pairs, pairs that
-    intersected, intersections, seconds spent in leaves (plain kernel) and in group work.
+    intersected, intersections, seconds spent in leaves (plain kernel) and in group work,
+    and the group work by stage (``stage_find_cuts``, ``stage_split`` (pieces, ends and
+    breaks), ``stage_graph``, ``stage_flood`` (seeds and propagation), ``stage_rebuild``,
+    ``stage_assembly``; seconds).
     Raises ValueError for bad input, naming the group.
     """
     if not isinstance(root, Group):
@@ -584,7 +587,9 @@ def _bound_node(ctx: _Context, g: Group) -> Mesh:
         for _, _, _, a, b in pairs:
             ctx.stats["unit_pairs"] += 1
             _bound_pair(ctx, units[a], units[b], lines)
+        ta = time.perf_counter()
         mesh = _assemble(ctx, units, lines)
+        ctx.stats["stage_assembly"] += time.perf_counter() - ta
     ctx.stats["group_seconds"] += time.perf_counter() - t
     return mesh
 
@@ -1055,12 +1060,18 @@ def _enters_inward(inward, A, B, merge) -> bool:
 
 
 def _bound_pair(ctx: _Context, A: _Unit, B: _Unit, lines: list) -> bool:
-    """Trim units A and B against each other (G5-G8). Returns True when something changed."""
+    """Trim units A and B against each other (G5-G8). Returns True when something changed.
+
+    Wall-clock time of each stage goes to ``ctx.stats`` (``stage_*`` keys, seconds)."""
+    st = ctx.stats
+    t0 = time.perf_counter()
     cuts = _find_cuts(ctx, A, B)
+    t1 = time.perf_counter()
+    st["stage_find_cuts"] += t1 - t0
     if not cuts:
         return False
-    ctx.stats["intersecting_pairs"] += 1
-    ctx.stats["intersections"] += len(cuts)
+    st["intersecting_pairs"] += 1
+    st["intersections"] += len(cuts)
     sides = []
     for side, U in ((0, A), (1, B)):
         other = [(B.owner[c.fb] if side == 0 else A.owner[c.fa]) for c in cuts]
@@ -1070,8 +1081,11 @@ def _bound_pair(ctx: _Context, A: _Unit, B: _Unit, lines: list) -> bool:
         hit = {comp[c.fa if side == 0 else c.fb] for c in cuts}
         subset = [fi for fi in range(len(U.faces)) if comp[fi] in hit]
         sides.append(_Pieces(ctx, U, cuts, side, other, [ctx.names[o] for o in other], subset))
+    t2 = time.perf_counter()
     graphs = [_Graph(ctx, pc) for pc in sides]
+    t3 = time.perf_counter()
     _flood(ctx, [A, B], sides, graphs, cuts)
+    t4 = time.perf_counter()
     changed = False
     for U, pc, gr in zip((A, B), sides, graphs):
         keep = gr.reached
@@ -1081,6 +1095,11 @@ def _bound_pair(ctx: _Context, A: _Unit, B: _Unit, lines: list) -> bool:
         _rebuild(U, pc, keep)
     for c in cuts:
         lines.append((c.x0, c.u))
+    t5 = time.perf_counter()
+    st["stage_split"] += t2 - t1
+    st["stage_graph"] += t3 - t2
+    st["stage_flood"] += t4 - t3
+    st["stage_rebuild"] += t5 - t4
     return changed
 
 

@@ -86,11 +86,13 @@ result is what G6 says, not what a user may want; see ``docs/groups.md``.
 
 from __future__ import annotations
 
+import gc
 import heapq
 from bisect import bisect_left, bisect_right
 import math
 import time
 from collections import defaultdict
+from contextlib import contextmanager
 from itertools import chain
 from dataclasses import dataclass, field
 from typing import Dict, List, Optional, Sequence, Tuple
@@ -536,6 +538,30 @@ def bound_group(root: Group, ground: float = 0.0, margin: float | None = None,
         if stats is not None:
             stats.update({"groups": 1, "leaf_seconds": time.perf_counter() - t0})
         return mesh
+    with _no_cyclic_gc():
+        return _bound_tree(root, ground, margin, stats, t0)
+
+
+@contextmanager
+def _no_cyclic_gc():
+    """Python's cyclic garbage collector paused for the duration (and restored as it was).
+
+    Bounding a tree allocates hundreds of thousands of small tuples and lists (pieces,
+    labels, graph entries) that are all alive until the group's mesh is built; the collector
+    would walk them again and again (about a tenth of the benchmark's time) and find almost
+    little, since the code makes few reference cycles. Reference counting still frees
+    everything as usual; only the cycle search waits until the call returns."""
+    was = gc.isenabled()
+    gc.disable()
+    try:
+        yield
+    finally:
+        if was:
+            gc.enable()
+
+
+def _bound_tree(root: Group, ground: float, margin, stats, t0) -> Mesh:
+    """:func:`bound_group` for a tree that is not a leaf."""
     ctx = _Context(root, ground, margin)
     # every leaf of the tree (leaf groups, and the loose facetons of the other groups) is
     # bounded by the plain kernel first, all in one batch

@@ -1356,7 +1356,11 @@ def _point_poly_dist(p, pts, n, inward=None) -> float:
     q = (p[0] - n[0] * h, p[1] - n[1] * h, p[2] - n[2] * h)
     if inward is None:
         inward = _inward(pts, n)
-    if all(_dot(w, _sub(q, a)) >= 0 for a, w in inward):
+    q0, q1, q2 = q
+    for a, w in inward:  # inside every edge's half-plane: the distance to the plane
+        if not w[0] * (q0 - a[0]) + w[1] * (q1 - a[1]) + w[2] * (q2 - a[2]) >= 0:
+            break
+    else:
         return abs(h)
     best = math.inf
     m = len(pts)

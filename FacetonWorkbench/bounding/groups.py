@@ -1008,20 +1008,19 @@ class _Pieces:
             info[lab] = (u, merge * _norm(u), proj, [tx for tx, _ in proj])
         keys = breaks.keys()
         inw = self._inw
+        mm = merge * merge
         for pi, piece in enumerate(self.pieces):
             ids, labs, srcs, fi = piece
             if keys.isdisjoint(labs):
                 continue
-            n_ids, n_labs, n_src = [], [], []
             m = len(ids)
+            add = None  # edge index -> vertices to put into it, in order from its start
             for i in range(m):
-                a = ids[i]
-                b = ids[i + 1] if i + 1 < m else ids[0]
-                lab = labs[i]
-                n_ids.append(a); n_labs.append(lab); n_src.append(srcs[i])
-                inf = info.get(lab)
+                inf = info.get(labs[i])
                 if inf is None:
                     continue
+                a = ids[i]
+                b = ids[i + 1] if i + 1 < m else ids[0]
                 (u0, u1, u2), tol, proj, ts = inf
                 pa, pb = V[a], V[b]
                 ta = pa[0] * u0 + pa[1] * u1 + pa[2] * u2
@@ -1032,16 +1031,31 @@ class _Pieces:
                 if j0 >= j1:
                     continue
                 inner = [(tx, x) for tx, x in proj[j0:j1]
-                         if x != a and x != b and _off_segment2(pa, pb, V[x]) <= merge * merge]
-                if inner:
-                    if ta > tb:
-                        inner.reverse()
-                    last = ta
-                    for tx, x in inner:
-                        if abs(tx - last) <= tol:
-                            continue  # one vertex per place
-                        n_ids.append(x); n_labs.append(lab); n_src.append(srcs[i])
-                        last = tx
+                         if x != a and x != b and _off_segment2(pa, pb, V[x]) <= mm]
+                if not inner:
+                    continue
+                if ta > tb:
+                    inner.reverse()
+                last = ta
+                put = []
+                for tx, x in inner:
+                    if abs(tx - last) <= tol:
+                        continue  # one vertex per place
+                    put.append(x)
+                    last = tx
+                if add is None:
+                    add = {}
+                add[i] = put
+            if add is None:
+                continue
+            n_ids, n_labs, n_src = [], [], []
+            for i in range(m):
+                n_ids.append(ids[i]); n_labs.append(labs[i]); n_src.append(srcs[i])
+                put = add.get(i)
+                if put:
+                    lab, sr = labs[i], srcs[i]
+                    for x in put:
+                        n_ids.append(x); n_labs.append(lab); n_src.append(sr)
             if len(n_ids) != m:
                 inw.pop(pi, None)  # the polygon has new vertices: its edges changed
             piece[0], piece[1], piece[2] = n_ids, n_labs, n_src

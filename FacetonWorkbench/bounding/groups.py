@@ -1188,7 +1188,7 @@ class _Graph:
         idx = starts[:, None] + np.minimum(np.arange(int(L.max()))[None, :], (L - 1)[:, None])
         acc = np.add.accumulate(Vn[ea[idx]], axis=1)[np.arange(npieces), L - 1] + 0.0
         C = acc / L[:, None]
-        self.cent = [tuple(c) for c in C.tolist()]
+        self.cent = C.tolist()  # per piece: centroid [x, y, z] (for the seeds)
         fo = np.array([p[3] for p in pieces], dtype=np.int64)
         if cuts:
             UT = np.array([c.ut for c in cuts], dtype=float)
@@ -1345,10 +1345,9 @@ class _Graph:
         bar_of: Dict[int, Optional[tuple]] = {}
         for key, s in barriers.items():
             bar_of[key] = tuple(sorted(s)) or None
+        # (midpoints stay lists: the flood only compares them, as tuples would compare)
         for key, pp, qq, sm, mid, w1, w2, m in zip(ekey[ex].tolist(), p.tolist(), q.tolist(), same.tolist(),
                                                     M.tolist(), wp, wq, mq):
-            mid = tuple(mid)
-            m = tuple(m)
             bar = bar_of.get(key) if sm else None
             adj[pp].append((qq, bar, mid, w1, w2, m))
             adj[qq].append((pp, bar, mid, w2, w1, m))

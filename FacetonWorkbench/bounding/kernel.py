@@ -269,15 +269,17 @@ def initial_arrays(setup: Setup):
     gap = np.linalg.norm(np.take_along_axis(V, nxt[:, :, None], axis=1) - V, axis=2)
     for i in np.nonzero(((gap <= setup.merge) & valid).any(axis=1))[0].tolist():
         m = int(cnt[i])
-        keep = [0]
+        keep = [0]          # the first corner of each run of fused corners
+        groups = [0] * m    # the run each corner belongs to
         for k in range(1, m):
             if np.linalg.norm(V[i, k] - V[i, keep[-1]]) > setup.merge:
                 keep.append(k)
+            groups[k] = len(keep) - 1
         while len(keep) > 1 and np.linalg.norm(V[i, keep[-1]] - V[i, keep[0]]) <= setup.merge:
+            last = len(keep) - 1  # the loop closes: the last run joins the first
+            groups = [0 if g == last else g for g in groups]
             keep.pop()
         # a fused corner lies on every face its members lie on
-        groups = np.searchsorted(keep, np.arange(m), side="right") - 1
-        groups[groups < 0] = len(keep) - 1
         merged = np.zeros(len(keep), dtype=np.int64)
         np.bitwise_or.at(merged, groups, on[i, :m])
         cnt[i] = len(keep) if len(keep) >= 3 else 0

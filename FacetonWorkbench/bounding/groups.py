@@ -703,7 +703,7 @@ def _find_cuts(ctx: _Context, A: _Unit, B: _Unit) -> List[_Cut]:
     keep = ln >= 1e-12
     if not keep.any():
         return []
-    ia, ib, na, nb, da, db, u, ln = (x[keep] for x in (ia, ib, na, nb, da, db, u, ln))
+    ia, ib, oa, ob, na, nb, da, db, u, ln = (x[keep] for x in (ia, ib, oa, ob, na, nb, da, db, u, ln))
     u = u / ln[:, None]
     lo_a, hi_a = _chords(_padded(A)[ia], nb, db, u, ctx.eps)
     lo_b, hi_b = _chords(_padded(B)[ib], na, da, u, ctx.eps)
@@ -720,12 +720,22 @@ def _find_cuts(ctx: _Context, A: _Unit, B: _Unit) -> List[_Cut]:
     uh, th0, th1 = u[hit], t0[hit], t1[hit]
     base = np.matmul(uh[:, None, :], x0[:, :, None])[:, 0, 0]  # u @ x0 row by row, as 1-D @
     mid = (x0 + uh * (0.5 * (th0 + th1) - base)[:, None]).tolist()
-    pa = (x0 + uh * (th0 - base)[:, None]).tolist()
-    pb = (x0 + uh * (th1 - base)[:, None]).tolist()
-    return [_Cut.made(f, g, x, uu, s0, s1, m_, a_, b_, ut)
-            for f, g, x, uu, s0, s1, m_, a_, b_, ut in zip(
-                ia[hit].tolist(), ib[hit].tolist(), x0, uh, th0.tolist(), th1.tolist(), mid, pa, pb,
-                uh.tolist())]
+    PA = x0 + uh * (th0 - base)[:, None]
+    PB = x0 + uh * (th1 - base)[:, None]
+    out = _Cuts(_Cut.made(f, g, x, uu, s0, s1, m_, a_, b_, ut)
+                for f, g, x, uu, s0, s1, m_, a_, b_, ut in zip(
+                    ia[hit].tolist(), ib[hit].tolist(), x0, uh, th0.tolist(), th1.tolist(), mid,
+                    PA.tolist(), PB.tolist(), uh.tolist()))
+    out.owners = (oa[hit].tolist(), ob[hit].tolist())
+    out.slo = (np.minimum(PA, PB) - m).tolist()
+    out.shi = (np.maximum(PA, PB) + m).tolist()
+    return out
+
+
+class _Cuts(list):
+    """The intersections of a pair (a list of :class:`_Cut`), with per cut, as lists: the
+    owners of the two faces (``owners``: A's, B's) and the box of S grown by ``merge``
+    (``slo``, ``shi``)."""
 
 
 class _Pieces:
@@ -772,10 +782,7 @@ class _Pieces:
             self.pk = [tuple(r) for r in keys.astype(np.int64).tolist()]
             self.cn = [tuple(r) for r in Nn.tolist()]   # cutting plane n . x = d per cut
             self.cd = Dn.tolist()
-            Aa = np.array([c.A for c in cuts], dtype=float)
-            Ba = np.array([c.B for c in cuts], dtype=float)
-            self.slo = (np.minimum(Aa, Ba) - q).tolist()   # box of S, grown by merge
-            self.shi = (np.maximum(Aa, Ba) + q).tolist()
+            self.slo, self.shi = cuts.slo, cuts.shi  # box of S, grown by merge
         else:
             self.pk = []
         owner = U.owner
@@ -1114,7 +1121,7 @@ def _bound_pair(ctx: _Context, A: _Unit, B: _Unit, lines: list) -> bool:
     st["intersections"] += len(cuts)
     sides = []
     for side, U in ((0, A), (1, B)):
-        other = [(B.owner[c.fb] if side == 0 else A.owner[c.fa]) for c in cuts]
+        other = cuts.owners[1 - side]  # the partner faceton of each intersection
         # only the connected components that an intersection touches can change: the others
         # keep every face (they are seeded, G6), so they are left out of the work
         comp = U.comp

@@ -4,6 +4,7 @@ clutch and the button map; One Euro smoothing; source URLs."""
 import json
 import math
 import random
+import socket
 import threading
 import time
 
@@ -98,8 +99,10 @@ def test_without_callback_a_timer_can_pull(tmp_path):
 
 # --- failures and shutdown ---------------------------------------------------------------------
 
-def test_a_raising_callback_does_not_stop_the_stream(tmp_path):
-    src = open_source(f"replay:{line_session(tmp_path, n=50, dt=0.002)}")
+def test_a_raising_callback_does_not_stop_the_stream():
+    # one pose at a time over UDP, each waited for: the stream must deliver the next pose
+    # after the callback raised (a replay could be delivered to a slow thread as one pose)
+    src = open_source("udp:127.0.0.1:0?format=json")
     calls = []
 
     def bad(pose):
@@ -108,9 +111,15 @@ def test_a_raising_callback_does_not_stop_the_stream(tmp_path):
 
     stream = PoseStream(src, bad, rate_hz=1000).start()
     try:
-        assert wait_for(lambda: calls and calls[-1].position[0] == 49.0)
+        assert src.wait_connected(10), src.status()
+        with socket.socket(socket.AF_INET, socket.SOCK_DGRAM) as s:
+            for i in range(3):
+                s.sendto(json.dumps({"p": [i, 0, 0], "q": [1, 0, 0, 0]}).encode(), src.address)
+                # the error is counted after the callback returned: wait for both
+                assert wait_for(lambda: calls and calls[-1].position[0] == i and
+                                stream.status().callback_errors == i + 1), stream.status()
         st = stream.status()
-        assert st.callback_errors == len(calls) >= 2
+        assert st.callback_errors == len(calls) == 3
         assert st.last_error == "PoseStream callback raised RuntimeError: consumer bug"
     finally:
         assert stream.stop()
@@ -139,6 +148,7 @@ def test_a_failing_source_never_kills_the_consumer():
         st = stream.status()
         assert st.last_error == "broken: ZeroDivisionError: driver bug"
         assert stream._thread.is_alive() and src.running
+        assert wait_for(lambda: got.last is not None), stream.status()   # on its own thread
         assert got.last.position == (1, 2, 3)
     finally:
         assert stream.stop()
@@ -156,7 +166,10 @@ def test_stop_never_hangs_on_a_blocked_callback(tmp_path):
     stream = PoseStream(src, blocked, rate_hz=1000).start()
     assert entered.wait(5)
     assert stream.stop(timeout=0.2) is False    # returns, and says the callback is still busy
-    assert not src.running                      # the source stopped regardless
+    # the source stopped regardless (its thread may need a moment more than 0.2 s to end
+    # on a loaded machine; it must end without the callback being released)
+    assert wait_for(lambda: not src.running, 10)
+    assert src.status().state == "stopped"
     release.set()
     stream._thread.join(5)
     assert not stream._thread.is_alive()

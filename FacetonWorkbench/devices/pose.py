@@ -16,7 +16,7 @@ faster than building numpy arrays for them.
 from __future__ import annotations
 
 import math
-from typing import NamedTuple
+from typing import NamedTuple, Optional
 
 Vec3 = tuple  # (x, y, z)
 Quat = tuple  # (w, x, y, z)
@@ -59,13 +59,16 @@ class Pose(NamedTuple):
 class ButtonEvent(NamedTuple):
     """A button changed state. ``button`` counts from 0; ``action`` is what the stream's
     button map made of it (``"grab"``, ``"release"``, ``"place"``, ``"hold"``, ``"toggle"``
-    or ``""`` when the button is not mapped)."""
+    or ``""`` when the button is not mapped). ``pose``: set by ``PoseStream``, the newest
+    pose it had delivered when the event came (what a consumer should have applied before
+    the event), or None."""
 
     button: int
     pressed: bool
     timestamp: float
     source: str = ""
     action: str = ""
+    pose: Optional[Pose] = None
 
 
 def button_events(old: int, new: int, timestamp: float, source: str = "") -> list:

@@ -20,7 +20,12 @@ Processing order per delivery: smoothing (optional, on device poses) -> clutch (
 device pose -> object pose) -> callback. Button events are never dropped by the rate
 limit: they go into a bounded queue (oldest dropped past ``MAX_EVENTS``) with the action the
 button map gives them, are applied to the clutch in order, and handed to ``on_event`` (on
-the dispatcher thread) and to ``events()``.
+the dispatcher thread) and to ``events()``. Order is kept across the two: a pose the source
+published before an event and the dispatcher had not taken yet is processed (and delivered)
+before that event, whatever the rate limit, so a clutch grabs and lets go exactly where the
+device was; and each event carries, as ``pose``, the newest delivered pose at that moment,
+so a consumer that polls (the GUI's timer) can apply it before the event even when newer
+poses have overtaken it in ``latest()`` meanwhile (see ``binding.apply_stream``).
 
 Failure. An exception in the callback is counted (``status().callback_errors``) and kept
 as ``last_error``; the stream goes on. A failing source reconnects by itself; the stream
@@ -200,6 +205,7 @@ class PoseStream:
         self._callback_errors = 0
         self._last_error: Optional[str] = None
         self._rate = RateMeter()
+        self._busy = False          # the dispatcher holds work it took but has not finished
         self._thread: Optional[threading.Thread] = None
 
     # --- sink interface (called on the source's reader thread) ---------------------------
@@ -210,7 +216,11 @@ class PoseStream:
         self._wake.set()
 
     def on_event(self, ev: ButtonEvent) -> None:
-        self._in_events.append(ev)     # deque.append is thread-safe
+        # the pose that came before the event, if the dispatcher has not taken it yet, goes
+        # with the event: it is processed first, so nothing overtakes it
+        with self._in_lock:
+            before, self._incoming = self._incoming, None
+            self._in_events.append((ev, before))
         self._wake.set()
 
     # --- control -------------------------------------------------------------------------
@@ -263,6 +273,19 @@ class PoseStream:
             self._polled_seq = self._latest_seq
             return self._latest
 
+    def drained(self) -> bool:
+        """True once the source's reader has ended (a replay played to its end, or a stopped
+        source) and the dispatcher has processed everything it produced: the final pose is
+        in ``latest()`` / ``poll()`` and every button event is in ``events()`` (and went to
+        the callbacks). The source saying "finished" is not enough: poses and events are
+        handed over on the dispatcher thread, a moment later. Always False while the
+        source is running; never blocks."""
+        t = self.source._thread
+        if t is None or t.is_alive():
+            return False
+        with self._in_lock:
+            return self._incoming is None and not self._in_events and not self._busy
+
     def events(self) -> list:
         """Button events since the previous call, oldest first (with their actions)."""
         out = []
@@ -290,9 +313,11 @@ class PoseStream:
         q = self._in_events
         while q:
             try:
-                ev = q.popleft()
+                ev, before = q.popleft()
             except IndexError:
                 break
+            if before is not None:
+                self._deliver(before)
             action = self.buttons.action(ev.button)
             clutch = self.clutch
             if clutch is not None and action:
@@ -305,13 +330,43 @@ class PoseStream:
                         clutch.toggle()
                 elif action == "hold":
                     clutch.release()
-            ev = ev._replace(action=action)
+            with self._lock:
+                ev = ev._replace(action=action, pose=self._latest)
             self._out_events.append(ev)
             if self.event_callback is not None:
                 try:
                     self.event_callback(ev)
                 except Exception as e:
                     self._callback_failed("on_event", e)
+
+    def _take_incoming(self) -> Optional[Pose]:
+        """The newest pose, taken only when no event is waiting: events (and the poses they
+        followed) are handled first, so a pose never overtakes an event that came before it."""
+        while True:
+            self._handle_events()
+            with self._in_lock:
+                if not self._in_events:
+                    pose, self._incoming = self._incoming, None
+                    return pose
+
+    def _deliver(self, pose: Pose) -> None:
+        """Smoothing -> clutch -> ``latest()`` and the callback (dispatcher thread)."""
+        if self.smoothing is not None:
+            pose = self.smoothing(pose)
+        if self.clutch is not None:
+            pose = self.clutch.update(pose)
+            if pose is None:           # released: the object does not move
+                return
+        with self._lock:
+            self._latest = pose
+            self._latest_seq += 1
+            self._delivered += 1
+            self._rate.tick(time.monotonic())
+        if self.callback is not None:
+            try:
+                self.callback(pose)
+            except Exception as e:
+                self._callback_failed("callback", e)
 
     def _callback_failed(self, what: str, e: Exception) -> None:
         with self._lock:
@@ -325,41 +380,30 @@ class PoseStream:
         while not stop.is_set():
             if not wake.wait(0.5):
                 continue
-            wake.clear()
-            if stop.is_set():
-                break
-            self._handle_events()
-            if self._incoming is None:
-                continue
-            # token bucket: rate_hz on average, at most BURST back to back
-            now = time.monotonic()
-            tokens = min(BURST, tokens + (now - t_tokens) * rate)
-            t_tokens = now
-            if tokens < 1.0:
-                if stop.wait((1.0 - tokens) / rate):
+            with self._in_lock:   # before anything is taken: drained() sees it pending
+                self._busy = True
+            try:
+                wake.clear()
+                if stop.is_set():
                     break
+                self._handle_events()
+                if self._incoming is None:
+                    continue
+                # token bucket: rate_hz on average, at most BURST back to back
                 now = time.monotonic()
                 tokens = min(BURST, tokens + (now - t_tokens) * rate)
                 t_tokens = now
-                self._handle_events()     # events that came while we waited go first
-            tokens -= 1.0
-            with self._in_lock:
-                pose, self._incoming = self._incoming, None
-            if pose is None:
-                continue
-            if self.smoothing is not None:
-                pose = self.smoothing(pose)
-            if self.clutch is not None:
-                pose = self.clutch.update(pose)
-                if pose is None:           # released: the object does not move
-                    continue
-            with self._lock:
-                self._latest = pose
-                self._latest_seq += 1
-                self._delivered += 1
-                self._rate.tick(time.monotonic())
-            if self.callback is not None:
-                try:
-                    self.callback(pose)
-                except Exception as e:
-                    self._callback_failed("callback", e)
+                if tokens < 1.0:
+                    if stop.wait((1.0 - tokens) / rate):
+                        break
+                    now = time.monotonic()
+                    tokens = min(BURST, tokens + (now - t_tokens) * rate)
+                    t_tokens = now
+                    self._handle_events()     # events that came while we waited go first
+                tokens -= 1.0
+                pose = self._take_incoming()
+                if pose is not None:
+                    self._deliver(pose)
+            finally:
+                with self._in_lock:
+                    self._busy = False

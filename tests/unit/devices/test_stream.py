@@ -241,14 +241,95 @@ def test_buttons_drive_the_clutch_through_the_stream(tmp_path):
         assert wait_for(lambda: len(events) == 4)
         assert [(e.button, e.pressed, e.action) for e in events.items] == [
             (0, True, "hold"), (0, False, "hold"), (1, True, "place"), (1, False, "place")]
+        assert wait_for(stream.drained), stream.status()
         xs = [p.position[0] for p in got.items]
-        # object poses only while held, moved by the device's travel since the grab
-        assert xs and all(1000.0 <= x <= 1011.0 for x in xs), xs
-        assert clutch.object_pose().position[0] == pytest.approx(xs[-1])
+        # object poses only while held, moved by the device's travel since the grab: the
+        # pose before each button is processed before it, so the grab anchors at x = 10
+        # and the release comes after x = 20, however late the dispatcher ran
+        assert xs and all(1000.0 <= x <= 1010.0 for x in xs), xs
+        assert xs[-1] == 1010.0 and clutch.object_pose().position[0] == 1010.0
         assert not clutch.grabbed
         assert [e.action for e in stream.events()] == ["hold", "hold", "place", "place"]
         assert stream.events() == []
     finally:
+        assert stream.stop()
+
+
+def grab_session(tmp_path):
+    """+1 mm every 10 ms; button 0 pressed right after x = 10, released right after x = 20."""
+    poses = [(i * 0.01, (float(i), 0.0, 0.0), (1, 0, 0, 0)) for i in range(40)]
+    return write_session(tmp_path / "grab.jsonl", poses, [(0.1, 0, True), (0.2, 0, False)])
+
+
+def test_a_stalled_dispatcher_keeps_poses_and_events_in_order(tmp_path):
+    """The dispatcher is held up (smoothing blocks on the first pose) while the whole session
+    plays: the poses before each button are processed before it, not overtaken by the
+    newest, so the clutch moves the object by exactly the travel between press and release."""
+    src = open_source(f"replay:{grab_session(tmp_path)}")
+    gate, entered = threading.Event(), threading.Event()
+
+    def stall(pose):
+        if not entered.is_set():
+            entered.set()
+            gate.wait(10)
+        return pose
+
+    clutch = Clutch(D((1000, 0, 0)))
+    got = Collector()
+    stream = PoseStream(src, got, rate_hz=1000, smoothing=stall, clutch=clutch).start()
+    try:
+        assert entered.wait(10)
+        assert wait_for(lambda: src.status().state == "finished", 10)
+        assert not stream.drained()               # the session is played, not handed over
+        gate.set()
+        assert wait_for(stream.drained), stream.status()
+        assert [p.position[0] for p in got.items] == [1010.0]
+        assert clutch.object_pose().position[0] == 1010.0 and not clutch.grabbed
+        evs = stream.events()
+        assert [(e.button, e.pressed, e.action) for e in evs] == [(0, True, "hold"),
+                                                                  (0, False, "hold")]
+        assert evs[1].pose.position[0] == 1010.0  # where the object was let go
+    finally:
+        gate.set()
+        assert stream.stop()
+
+
+def test_each_event_carries_the_pose_it_followed(tmp_path):
+    """A consumer that polls late (a GUI timer) still learns where the device was at each
+    button, although latest() moved on to the end of the session."""
+    src = open_source(f"replay:{grab_session(tmp_path)}")
+    stream = PoseStream(src, rate_hz=1000).start()
+    try:
+        assert wait_for(lambda: src.status().state == "finished", 10)
+        assert wait_for(stream.drained), stream.status()
+        assert stream.poll().position[0] == 39.0
+        evs = stream.events()
+        assert [(e.pressed, e.pose.position[0]) for e in evs] == [(True, 10.0), (False, 20.0)]
+    finally:
+        assert stream.stop()
+
+
+def test_drained_waits_for_the_hand_over(tmp_path):
+    src = open_source(f"replay:{line_session(tmp_path, n=5, dt=0.01)}")
+    entered, release = threading.Event(), threading.Event()
+
+    def blocked(pose):
+        entered.set()
+        release.wait(10)
+
+    stream = PoseStream(src, blocked, rate_hz=1000)
+    assert not stream.drained()                   # not started
+    stream.start()
+    try:
+        assert entered.wait(10)
+        assert not stream.drained()               # the source is still playing, or the
+        assert wait_for(lambda: src.status().state == "finished", 10)
+        assert not stream.drained()               # callback holds the dispatcher
+        release.set()
+        assert wait_for(stream.drained)
+        assert stream.latest().position[0] == 4.0
+    finally:
+        release.set()
         assert stream.stop()
 
 

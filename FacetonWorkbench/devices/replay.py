@@ -17,6 +17,7 @@ from __future__ import annotations
 import datetime
 import json
 import math
+import threading
 import time
 from typing import Optional
 
@@ -31,11 +32,15 @@ class Recorder:
     """Subscribes to ``source`` and appends its poses and button events to ``path``.
 
     Use as a context manager or call ``close()``; ``count`` is the records written.
+    Records are written on the source's reader thread; ``close()`` may come from any thread
+    while the source runs (a lock keeps a record from being cut off or written to the
+    closed file, which would read back as a broken session or a false write error).
     """
 
     def __init__(self, source: Source, path: str, label: Optional[str] = None):
         self.source = source
         self.path = path
+        self._lock = threading.Lock()
         self._f = open(path, "w", encoding="utf-8")
         self._t0: Optional[float] = None
         self.count = 0
@@ -51,15 +56,18 @@ class Recorder:
         return round(ts - self._t0, 6)
 
     def _write(self, rec: dict) -> None:
-        if self._f is None:
-            return
-        try:
-            self._f.write(json.dumps(rec, separators=(",", ":")) + "\n")
-            self.count += 1
-        except (OSError, ValueError) as e:
-            self.error = f"recording to {self.path} failed: {e}"
-            self.source._error(self.error)
-            self.close()
+        line = json.dumps(rec, separators=(",", ":")) + "\n"
+        with self._lock:
+            if self._f is None:
+                return
+            try:
+                self._f.write(line)
+                self.count += 1
+                return
+            except (OSError, ValueError) as e:
+                self.error = f"recording to {self.path} failed: {e}"
+        self.source._error(self.error)
+        self.close()
 
     def on_pose(self, pose: Pose) -> None:
         rec = {"t": self._t(pose.timestamp), "p": [round(v, 6) for v in pose.position],
@@ -73,9 +81,14 @@ class Recorder:
 
     def close(self) -> None:
         self.source.unsubscribe(self)
-        f, self._f = self._f, None
-        if f is not None:
-            f.close()
+        with self._lock:
+            f, self._f = self._f, None
+            if f is not None:
+                try:
+                    f.close()
+                except OSError as e:      # the buffered tail could not be written
+                    if self.error is None:
+                        self.error = f"recording to {self.path} failed: {e}"
 
     def __enter__(self):
         return self

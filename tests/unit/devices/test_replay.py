@@ -124,3 +124,26 @@ def test_shipped_demo_session_carries_a_faceton():
         assert same_rotation(obj.rotation, quat_from_axis_angle((0, 0, 1), math.pi / 2), 1e-3)
     finally:
         assert stream.stop()
+
+
+def test_recording_stops_cleanly_while_the_source_runs(tmp_path):
+    """Stopping a recording of a live source (the GUI's Record button) races the reader
+    thread writing the next record: every file must read back whole, with no write error."""
+    path = tmp_path / "loop.jsonl"
+    path.write_text('{"faceton_session": 1, "source": "hand"}\n' + "".join(
+        f'{{"t": {0.001 * i:.3f}, "p": [{i}, 0, 0], "q": [1, 0, 0, 0]}}\n' for i in range(20)))
+    src = open_source(f"replay:{path}?loop=1")
+    src.start()
+    try:
+        for k in range(20):
+            out = tmp_path / f"rec{k}.jsonl"
+            rec = Recorder(src, str(out), label="live")
+            n0 = src.status().samples
+            assert wait_for(lambda: src.status().samples >= n0 + 3), src.status()
+            rec.close()
+            assert rec.error is None, rec.error
+            header, records = load_session(str(out))
+            assert header["source"] == "live" and len(records) == rec.count >= 1
+        assert src.status().last_error is None
+    finally:
+        assert src.stop()

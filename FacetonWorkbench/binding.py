@@ -517,6 +517,32 @@ class Binding:
             self.on_state(self, old, new)
 
 
+# --- a live stream -----------------------------------------------------------------------
+
+def apply_stream(binding: Binding, stream) -> int:
+    """Hand ``binding`` what ``stream`` (a ``devices.PoseStream``) delivered since the last
+    call, in the order it happened: before each button event the pose it followed
+    (``ev.pose``) is fed, unless it was the last one fed, then the event; the newest pose
+    comes last. So a grab or a place acts where the device was when the button went,
+    even when the caller is slow and newer poses have overtaken that one in
+    ``stream.latest()``. The stream has no clutch of its own (the binding clutches). Call it
+    from the thread that owns the document (the GUI's QTimer, a script's loop); it never
+    blocks. Returns the number of poses fed plus events applied."""
+    n = 0
+    newest = stream.poll()
+    for ev in stream.events():
+        before = ev.pose
+        if before is not None and before is not binding.last_device:
+            binding.feed(before)
+            n += 1
+        binding.button(ev)
+        n += 1
+    if newest is not None and newest is not binding.last_device:
+        binding.feed(newest)
+        n += 1
+    return n
+
+
 # --- headless replay -----------------------------------------------------------------------
 
 def drive_session(binding: Binding, path: str, buttons: Optional[ButtonMap] = None,

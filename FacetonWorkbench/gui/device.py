@@ -278,18 +278,14 @@ class DeviceController(QtCore.QObject):
             self.disconnect_device()
             return
         try:
-            pose = stream.poll()
-            for ev in stream.events():
-                # the newest pose goes before the event it preceded, after one it followed
-                if pose is not None and pose.timestamp <= ev.timestamp:
-                    b.feed(pose)
-                    pose = None
-                b.button(ev)
-            if pose is not None:
-                b.feed(pose)
+            # in arrival order: each event after the pose it followed, the newest pose last
+            bindmod.apply_stream(b, stream)
             if self._dirty:
                 self._dirty = False
-                self.update_preview()
+                # not when the drag also ended in this tick: the gesture's end put the real
+                # shell back, a preview now would hide it again until the next gesture
+                if b.state == bindmod.GRABBING:
+                    self.update_preview()
         except bindmod.BindingError as e:
             warning(f"Facetons: {e}")
         except Exception as e:   # never let a timer callback take the GUI down
@@ -304,14 +300,19 @@ class DeviceController(QtCore.QObject):
 
     def drain(self, timeout: float = 30.0) -> bool:
         """Pump until a finite source (replay) has ended and everything was applied
-        (for scripts and tests; a GUI user just waits). True when it ended in time."""
+        (for scripts and tests; a GUI user just waits). True when it ended in time.
+
+        The source saying "finished" is not enough: its last poses and button events reach
+        the stream's dispatcher thread a moment later, so this waits for
+        ``stream.drained()`` and pumps once more after it."""
         from PySide import QtGui
         deadline = time.monotonic() + timeout
         while self.stream is not None and time.monotonic() < deadline:
             QtGui.QApplication.processEvents()
+            stream = self.stream
+            drained = stream.drained()      # before the pump: all it saw is applied by it
             self.pump()
-            if self.finished:
-                self.pump()
+            if drained and self.finished and self.stream is stream:
                 return True
             time.sleep(0.002)
         return False

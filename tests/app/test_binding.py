@@ -276,25 +276,55 @@ class TestReplayThroughPoseStream(BindingCase):
         b = binding.Binding(self.model, mode="absolute")
         b.start()
         stream.start()
-        deadline = time.monotonic() + 20.0
+        deadline = time.monotonic() + 20.0         # a bound for a slow machine, not a check
+        drained = False
         try:
-            while time.monotonic() < deadline:
-                pose = stream.poll()
-                for ev in stream.events():
-                    if pose is not None:
-                        b.feed(pose)
-                        pose = None
-                    b.button(ev)
-                if pose is not None:
-                    b.feed(pose)
-                st = stream.status()
-                if st.state == "finished" and stream.poll() is None and not stream.events():
-                    break
+            # what the GUI's timer does: apply in arrival order until the replay has ended
+            # *and* the stream has handed over its last poses and events (they reach the
+            # dispatcher thread after the source says "finished")
+            while not drained and time.monotonic() < deadline:
+                drained = stream.drained()      # then this last call applies everything
+                binding.apply_stream(b, stream)
                 time.sleep(0.002)
+        finally:
+            self.assertTrue(stream.stop(timeout=2.0), "the device threads must end")
+        self.assertTrue(drained, "the replay ended and was handed over")
+        self.assertEqual(b.last_device.position, (2000.0, 2000.0, 2500.0), "the last pose")
+        b.close()
+        self.assertTrue(self.model.Closed)
+        placed = [o for o in self.model.Group if o.Label not in self.f]
+        self.assertEqual(len(placed), 1)
+        # placed where the device was when "place" was pressed: the top of the rise, even
+        # if newer poses had overtaken that one before this loop came round
+        self.assertTrue(placed[0].Placement.Base.isEqual(FreeCAD.Vector(2000, 1500, 2500),
+                                                         1e-6), placed[0].Placement.Base)
+
+    def test_a_late_consumer_still_places_where_the_button_was(self):
+        # the whole session is played and handed over before this thread looks once (a
+        # GUI busy with a recompute): the newest pose is past the place, yet the roof goes
+        # where the device was when "place" was pressed
+        from FacetonWorkbench.devices import PoseStream, open_source
+        path = os.path.join(self.tmp, "roof.jsonl")
+        write_session(path, roof_session())
+        stream = PoseStream(open_source("replay:" + path + "?speed=4"), rate_hz=200)
+        b = binding.Binding(self.model, mode="absolute")
+        b.start()
+        stream.start()
+        deadline = time.monotonic() + 20.0         # a bound for a slow machine, not a check
+        try:
+            while not stream.drained() and time.monotonic() < deadline:
+                time.sleep(0.005)
+            self.assertTrue(stream.drained(), stream.status())
+            self.assertEqual(stream.latest().position, (2000.0, 2000.0, 2500.0))
+            self.assertEqual(binding.apply_stream(b, stream), 4)   # 2 events, 2 poses
         finally:
             self.assertTrue(stream.stop(timeout=2.0), "the device threads must end")
         b.close()
         self.assertTrue(self.model.Closed)
+        placed = [o for o in self.model.Group if o.Label not in self.f]
+        self.assertEqual(len(placed), 1)
+        self.assertTrue(placed[0].Placement.Base.isEqual(FreeCAD.Vector(2000, 1500, 2500),
+                                                         1e-6), placed[0].Placement.Base)
 
 
 def run():

@@ -30,9 +30,24 @@ BOX_VOLUME = 4000.0 * 3000.0 * 2500.0
 
 
 def process(seconds=0.05):
+    """Run the event loop for ``seconds`` (at least once, however late this thread runs)."""
     end = time.monotonic() + seconds
-    while time.monotonic() < end:
+    while True:
         QtGui.QApplication.processEvents()
+        if time.monotonic() >= end:
+            return
+        time.sleep(0.005)
+
+
+def process_until(cond, timeout=10.0):
+    """Run the event loop until ``cond()`` is truthy (returns its value) or ``timeout`` s
+    pass (returns it too): a bound for a slow machine, never a timing check."""
+    deadline = time.monotonic() + timeout
+    while True:
+        QtGui.QApplication.processEvents()
+        v = cond()
+        if v or time.monotonic() > deadline:
+            return v
         time.sleep(0.005)
 
 
@@ -107,9 +122,9 @@ def roof_and_grab_session():
     for i in range(1, 21):          # the wall follows: +1000 mm in x
         recs.append({"t": round(t, 4), "p": [3900 + 50 * i, 1500, 1250], "q": q})
         t += 0.01
-    for i in range(10):
-        recs.append({"t": round(t, 4), "p": [4900, 1500, 1250], "q": q})
-        t += 0.01
+    for i in range(50):             # held there for half a second: the GUI's timer gets a
+        recs.append({"t": round(t, 4), "p": [4900, 1500, 1250], "q": q})   # tick in the
+        t += 0.01                   # drag (and previews it) even on a slow machine
     recs.append({"t": round(t, 4), "button": 0, "pressed": False})
     recs.append({"t": round(t + 0.01, 4), "p": [4900, 1500, 1250], "q": q})
     return recs
@@ -375,8 +390,9 @@ class TestDevice(GuiCase):
         self.run_command("Faceton_ConnectDevice")
         ctl = controller()
         self.assertTrue(ctl.connected)
-        process(1.0)
         label = FreeCADGui.getMainWindow().findChild(QtGui.QLabel, "FacetonDeviceStatus")
+        # the reader thread tries the port, the pump's timer shows its message: wait for it
+        process_until(lambda: "faceton-no-such-port" in label.text())
         self.assertIn("faceton-no-such-port", label.text())
         self.assertNotIn("connected,", label.text())
         t0 = time.monotonic()
@@ -590,19 +606,24 @@ class TestMoreCommands(GuiCase):
         from FacetonWorkbench.gui.device import controller
         model, f = self.box()
         src = os.path.join(self.tmp, "source.jsonl")
-        write_session(src, [{"t": 0.5 + 0.01 * i, "p": [i, 0, 0], "q": [1, 0, 0, 0]}
+        write_session(src, [{"t": 0.01 * i, "p": [i, 0, 0], "q": [1, 0, 0, 0]}
                             for i in range(40)])
         ctl = controller()
-        self.assertTrue(ctl.connect_device("replay:" + src, model=model))
+        # looping: poses keep coming however long the file dialog takes to be answered
+        self.assertTrue(ctl.connect_device("replay:" + src + "?loop=1", model=model))
         out = os.path.join(self.tmp, "recorded.jsonl")
         answer_file_dialog(out)
         self.run_command("Faceton_RecordSession")        # starts recording
         self.assertTrue(ctl.recording)
-        self.assertTrue(ctl.drain(10.0))
+        process_until(lambda: ctl.recorder is not None and ctl.recorder.count >= 30)
         self.run_command("Faceton_RecordSession")        # stops it
         self.assertFalse(ctl.recording)
         header, records = load_session(out)
-        self.assertGreaterEqual(len([r for r in records if r[0] == "pose"]), 30)
+        poses = [r[2].position[0] for r in records if r[0] == "pose"]
+        self.assertGreaterEqual(len(poses), 30)
+        self.assertEqual(header["source"], "replay:" + src + "?loop=1")
+        # what the source played, in its order: x counts up by 1 and wraps to 0 at the loop
+        self.assertTrue(all(b == a + 1 or b == 0.0 for a, b in zip(poses, poses[1:])), poses)
 
     def test_preferences_command_shows_the_page(self):
         seen = {}
@@ -631,11 +652,13 @@ class TestMoreCommands(GuiCase):
         ctl = controller()
         path = self.anchor_session(n=50)
         self.assertTrue(ctl.connect_device("replay:" + path + "?loop=1", model=model))
-        process(0.3)
+        # driving: the replay's poses reach the disk through the pump
+        process_until(lambda: ctl.binding is not None and ctl.binding.samples >= 5)
+        self.assertGreaterEqual(ctl.binding.samples, 5)
         other = FreeCAD.newDocument("Other")       # tearDown closes self.doc; keep a doc
         FreeCAD.closeDocument(self.doc.Name)
         self.doc = other
-        process(0.5)                                # the pump notices and lets go
+        process_until(lambda: not ctl.connected)    # the pump's next tick notices, lets go
         self.assertFalse(ctl.connected)
         alive = [t.name for t in threading.enumerate()
                  if t.name.startswith("faceton-") and t.is_alive()]

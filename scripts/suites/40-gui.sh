@@ -27,6 +27,8 @@ if ! grep -q "test_binding" TestFacetonApp.py 2>/dev/null; then
   rc=$?
   line=$(grep -E '^binding: [0-9]+ passed, [0-9]+ failed' "$log" | tail -n 1)
   grep -E '^(FAIL|ERROR):' "$log" || true
+  # the failures' tracebacks (unittest prints them between its ==== and ---- rulers)
+  grep -qE '^(FAIL|ERROR):' "$log" && sed -n '/^=\{20,\}$/,/^Ran [0-9]/p' "$log" | head -n 200
   p=$(sed -E 's/^binding: ([0-9]+) passed.*/\1/' <<<"$line"); f=$(sed -E 's/.* ([0-9]+) failed/\1/' <<<"$line")
   if [ -z "$line" ] || [ "$rc" -ne 0 ] && [ "${f:-0}" -eq 0 ]; then
     echo "binding tests: no result (exit $rc)"; tail -n 20 "$log"; f=$(( ${f:-0} + 1 ))
@@ -41,11 +43,15 @@ timeout 900 xvfb-run -a -s "-screen 0 1600x1000x24" freecad tests/gui/run_gui_te
 rc=$?
 if [ -f "$FACETON_GUI_RESULTS" ]; then
   grep -E '^(FAIL|SKIP)' "$FACETON_GUI_RESULTS" || true
+  # a failure's whole traceback, so a flaky one can be read from the CI log alone
+  [ -s "$FACETON_GUI_RESULTS.tracebacks" ] && sed -n '1,200p' "$FACETON_GUI_RESULTS.tracebacks"
   done_line=$(grep -E '^DONE ' "$FACETON_GUI_RESULTS" | tail -n 1)
 fi
 if [ -z "${done_line:-}" ]; then
   echo "GUI tests: no result (exit $rc: crash or timeout); log tail:"; tail -n 30 "$log"
-  gp=$(grep -c '^PASS ' "$FACETON_GUI_RESULTS" 2>/dev/null || echo 0); gf=$(( $(grep -c '^FAIL ' "$FACETON_GUI_RESULTS" 2>/dev/null || echo 0) + 1 ))
+  # (grep -c prints 0 *and* fails when nothing matches: no "|| echo 0", that made "0\n0")
+  gp=$(grep -c '^PASS ' "$FACETON_GUI_RESULTS" 2>/dev/null); gp=${gp:-0}
+  gf=$(grep -c '^FAIL ' "$FACETON_GUI_RESULTS" 2>/dev/null); gf=$(( ${gf:-0} + 1 ))
 else
   read -r _ gp gf gs <<<"$done_line"
   echo "GUI (freecad under Xvfb): $gp passed, $gf failed, ${gs:-0} skipped; screenshots in $FACETON_GUI_SHOTS"

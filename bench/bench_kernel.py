@@ -5,7 +5,8 @@
     (HalfspaceIntersection + ConvexHull, the convex special case done in C), and against
     a naive port of section 5.1 (every pair in order, exact test and cut in Python);
 (b) a generated block of rooms (walls, floors, roofs), same N, against the naive port;
-(c) a city block of 10,000 facetons in a child process: time and peak memory.
+(c) a city block of 10,000 facetons in a child process: time and peak memory;
+(d) where the time goes: each stage of ``bound`` timed alone, and the loop's cost per cut.
 
 Run: /usr/bin/python3 bench/bench_kernel.py [--quick]
 """
@@ -129,6 +130,15 @@ def main():
         mesh = bound(fs)
         closed = sum(1 for s in mesh.shells if s.closed)
         print(f"{len(fs):>6} {tk * 1e3:>10.2f} {tn * 1e3:>9.1f} {tn / tk:>11.1f}x {closed:>7}/{len(mesh.shells)}")
+    if not quick:
+        print("(c) city block, separate process")
+        out = subprocess.run([sys.executable, __file__, "--city-child"], capture_output=True,
+                             text=True, check=True).stdout.split()
+        n, ms, peak, grown, closed, shells, cuts, screened = out
+        print(f"  N={n}: {float(ms) / 1e3:.2f} s, peak RSS {peak} MiB ({grown} MiB for bounding), "
+              f"{closed}/{shells} closed shells, {cuts} cuts, {screened} pairs screened "
+              f"(all pairs would be {int(n) * (int(n) - 1) // 2})")
+
     print("(d) where the time goes (polytopes; best of 20 per stage)")
     print(f"{'N':>6} {'setup':>7} {'initial':>8} {'pairs+loop':>11} {'assembly':>9} {'cuts':>5} "
           f"{'loop us/cut':>11}")
@@ -138,14 +148,6 @@ def main():
         print(f"{n:>6} " + " ".join(f"{st[k] * 1e3:>{w}.2f}" for k, w in
                                       (("setup", 7), ("initial", 8), ("loop", 11), ("assembly", 9)))
               + f" {st['cuts']:>5} {st['loop'] / st['cuts'] * 1e6:>11.1f}")
-    if not quick:
-        print("(c) city block, separate process")
-        out = subprocess.run([sys.executable, __file__, "--city-child"], capture_output=True,
-                             text=True, check=True).stdout.split()
-        n, ms, peak, grown, closed, shells, cuts, screened = out
-        print(f"  N={n}: {float(ms) / 1e3:.2f} s, peak RSS {peak} MiB ({grown} MiB for bounding), "
-              f"{closed}/{shells} closed shells, {cuts} cuts, {screened} pairs screened "
-              f"(all pairs would be {int(n) * (int(n) - 1) // 2})")
 
 
 if __name__ == "__main__":

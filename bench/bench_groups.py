@@ -8,7 +8,8 @@ in a custom group, one per room (four rooms get a second one). Total 220 faceton
 
 Printed: the time of ``bound(tree)``, the share spent in group work (segmentation,
 propagation, assembly) and in the leaves (plain kernel on each leaf group and on the loose
-facetons), the group work by stage (wall clock, one run), and the baseline: the same 220 facetons bounded plain, ungrouped. The ratio is
+facetons), the group work by stage (wall clock, one run), the counters (fronts, pieces
+decided as passive, pairs flooded again in full), and the baseline: the same 220 facetons bounded plain, ungrouped. The ratio is
 group tree / plain. Target: <= 50 ms for the tree on this machine.
 
 Run: /usr/bin/python3 bench/bench_groups.py [--repeat N]
@@ -112,7 +113,9 @@ def main():
         + f"; leaves {stats['leaf_seconds'] * 1e3:.1f} ms")
     print(f"groups bounded {int(stats['groups'])}, unit pairs {int(stats['unit_pairs'])}, "
           f"intersecting {int(stats['intersecting_pairs'])}, intersections {int(stats['intersections'])}, "
-          f"fronts closed {int(stats.get('closed_fronts', 0))} / open {int(stats.get('open_fronts', 0))}")
+          f"fronts closed {int(stats.get('closed_fronts', 0))} / open {int(stats.get('open_fronts', 0))}, "
+          f"passive pieces {int(stats.get('passive_pieces', 0))} (pairs flooded again "
+          f"{int(stats.get('passive_retries', 0))})")
     print(f"target <= 50 ms: {'met' if t_tree <= 0.050 else 'NOT met'}")
     # the interactive case: one room and one feature (the figure scenes in examples/)
     from FacetonWorkbench.bounding.scene import load_scene

@@ -112,6 +112,10 @@ from .transform import Pose, check_rotation
 
 BOX_SOURCE = ""
 
+# Passive components (_Graph ``near``, _flood): a speed-up that never changes a result;
+# False floods every piece (the tests compare both).
+PASSIVE = True
+
 
 
 # -- small-vector helpers (pure Python: the polygons have 3 to ~12 vertices, and per-call
@@ -516,8 +520,10 @@ def bound_group(root: Group, ground: float = 0.0, margin: float | None = None,
 
     ``ground`` and ``margin`` mean what they mean for plain facetons and apply to the whole
     tree. ``stats`` (optional dict) receives counters: groups bounded, unit pairs, pairs that
-    intersected, intersections, seconds spent in leaves (plain kernel) and in group work,
-    and the group work by stage (``stage_find_cuts``, ``stage_split`` (pieces, ends and
+    intersected, intersections, fronts closed and open (of the pieces flooded one by one),
+    pieces decided as passive and pairs flooded again in full (``passive_pieces``,
+    ``passive_retries``, see :func:`_flood`), seconds spent in leaves (plain kernel) and in
+    group work, and the group work by stage (``stage_find_cuts``, ``stage_split`` (pieces, ends and
     breaks), ``stage_graph``, ``stage_flood`` (seeds and propagation), ``stage_rebuild``,
     ``stage_assembly``; seconds).
     Raises ValueError for bad input, naming the group.
@@ -1129,9 +1135,23 @@ def _bound_pair(ctx: _Context, A: _Unit, B: _Unit, lines: list) -> bool:
         subset = [fi for fi in range(len(U.faces)) if comp[fi] in hit]
         sides.append(_Pieces(ctx, U, cuts, side, other, [ctx.names[o] for o in other], subset))
     t2 = time.perf_counter()
-    graphs = [_Graph(ctx, pc) for pc in sides]
+    # the components of the side with more pieces that hold a kernel point of the other
+    # unit are active; its others are decided without flooding them (_flood), or the pair
+    # is flooded in full
+    big = (0 if len(sides[0].pieces) >= len(sides[1].pieces) else 1) if PASSIVE else None
+    graphs = [_Graph(ctx, pc, near if s == big else None)
+              for s, pc, near in zip((0, 1), sides, (B.kp, A.kp))]
     t3 = time.perf_counter()
-    _flood(ctx, [A, B], sides, graphs, cuts)
+    seeds = [_seeds(ctx, U, pc, gr) for U, pc, gr in zip((A, B), sides, graphs)]
+    if not _flood(ctx, [A, B], sides, graphs, cuts, seeds):
+        st["passive_retries"] += 1
+        t = time.perf_counter()
+        graphs = [gr if gr.active is None else _Graph(ctx, pc) for pc, gr in zip(sides, graphs)]
+        t3 += time.perf_counter() - t
+        for gr in graphs:
+            gr.reached = [False] * len(gr.reached)
+            gr.dist = [math.inf] * len(gr.dist)
+        _flood(ctx, [A, B], sides, graphs, cuts, seeds)
     t4 = time.perf_counter()
     changed = False
     for U, pc, gr in zip((A, B), sides, graphs):
@@ -1157,10 +1177,19 @@ class _Graph:
     midpoint|, midpoint in quanta)``: ``barrier`` is the tuple of intersections whose S holds
     the shared edge (a cut edge, or a seam between two faces of one faceton), else None.
     ``touch[p]``: the intersections piece p touches (for arriving). ``comp[p]``: connected
-    component over all edges (computed when asked)."""
+    component over all edges (computed when asked).
 
-    def __init__(self, ctx: _Context, pc: _Pieces):
+    ``near`` (optional): the other unit's kernel points. Then only the connected components
+    (over all edges) whose bounding box holds one of them, grown by ``merge``, are *active*:
+    contacts, barriers and adjacency are computed for their pieces alone; ``active`` (per
+    piece, or None when all are) and ``passive_cuts`` (the intersections on a face with a
+    passive piece) say which. :func:`_flood` shows that the result is unchanged (or rebuilds
+    the graph without ``near``)."""
+
+    def __init__(self, ctx: _Context, pc: _Pieces, near=None):
         self.ctx = ctx
+        self.active = None
+        self.passive_cuts = frozenset()
         V = pc.V
         self.V = V
         pieces = pc.pieces
@@ -1178,25 +1207,101 @@ class _Graph:
             self.cent = []
             self.touch = []
             return
-        # every piece edge as arrays: piece, ends (a -> b as wound), cut label (-1: none)
+        # every piece edge as arrays: piece, ends (a -> b as wound)
         L = np.array([len(p[0]) for p in pieces], dtype=np.int64)
         E = int(L.sum())
         ea = np.fromiter(chain.from_iterable([p[0] for p in pieces]), dtype=np.int64, count=E)
-        lk = np.array([l[1] if l[0] == "k" else -1 for l in chain.from_iterable([p[1] for p in pieces])],
-                      dtype=np.int64)
         starts = np.cumsum(L) - L
         nxt = np.arange(1, E + 1)
         nxt[starts + L - 1] = starts
         eb = ea[nxt]
         epi = np.repeat(np.arange(npieces), L)
         Vn = pc.vertex_array()
-        # centroids, summed vertex by vertex in order as _centroid does (add.accumulate is
-        # sequential along its axis; + 0.0 as Python's sum, which starts from 0)
-        idx = starts[:, None] + np.minimum(np.arange(int(L.max()))[None, :], (L - 1)[:, None])
-        acc = np.add.accumulate(Vn[ea[idx]], axis=1)[np.arange(npieces), L - 1] + 0.0
-        C = acc / L[:, None]
-        self.cent = C.tolist()  # per piece: centroid [x, y, z] (for the seeds)
         fo = np.array([p[3] for p in pieces], dtype=np.int64)
+        nv = len(V)
+        ekey = np.minimum(ea, eb) * nv + np.maximum(ea, eb)
+        # pieces sharing an edge (a vertex pair): every pair once, edge x before edge y
+        order = np.argsort(ekey, kind="stable")
+        sk = ekey[order]
+        brk = np.nonzero(np.diff(sk))[0] + 1
+        gs = np.diff(np.concatenate(([0], brk, [E])))
+        gst = np.concatenate(([0], brk))
+        multi = np.nonzero(gs >= 2)[0]
+        two = multi[gs[multi] == 2]
+        ex, ey = order[gst[two]], order[gst[two] + 1]
+        more = multi[gs[multi] > 2]
+        if len(more):
+            mx, my = [], []
+            for g in more.tolist():
+                es = order[gst[g]:gst[g] + gs[g]].tolist()
+                for x in range(len(es)):
+                    for y in range(x + 1, len(es)):
+                        mx.append(es[x])
+                        my.append(es[y])
+            ex = np.concatenate([ex, np.array(mx, dtype=np.int64)])
+            ey = np.concatenate([ey, np.array(my, dtype=np.int64)])
+        p, q = epi[ex], epi[ey]
+        keep = p != q
+        ex, p, q = ex[keep], p[keep], q[keep]
+        self._pairs = (p, q)
+        sel = None  # the active pieces (None: all)
+        if near is not None and cuts:
+            # components (over all edges) and their boxes, from the boxes of their pieces'
+            # faces (a piece lies in its face; the box only predicts)
+            comp = _components(npieces, p, q)
+            self._comp = comp.tolist()
+            by = np.argsort(comp, kind="stable")
+            sc = comp[by]
+            cst = np.flatnonzero(np.r_[True, sc[1:] != sc[:-1]])
+            roots = sc[cst]
+            fb = fo[by]
+            clo = np.minimum.reduceat(pc.U.flo[fb], cst, axis=0)
+            chi = np.maximum.reduceat(pc.U.fhi[fb], cst, axis=0)
+            kp = np.asarray(near, dtype=float)
+            inside = ((kp[None, :, :] >= clo[:, None, :] - merge) &
+                      (kp[None, :, :] <= chi[:, None, :] + merge)).all(axis=2).any(axis=1)
+            if not inside.all():
+                act_c = np.zeros(npieces, dtype=bool)
+                act_c[roots[inside]] = True
+                active = act_c[comp]
+                self.active = active
+                side = pc.side
+                pf = set(fo[~active].tolist())
+                self.passive_cuts = frozenset(k for k, c in enumerate(cuts)
+                                              if (c.fa if side == 0 else c.fb) in pf)
+                sel = np.flatnonzero(active)
+                keep = active[p]
+                ex, p, q = ex[keep], p[keep], q[keep]
+        # cut label of every edge (-1: none; -2: an edge of a passive piece, left out)
+        # and the pieces' centroids, summed vertex by vertex in order as _centroid does
+        # (add.accumulate is sequential along its axis; + 0.0 as Python's sum, which starts
+        # from 0); for the active pieces only when some are passive (see centroid())
+        if sel is None:
+            lk = np.array([l[1] if l[0] == "k" else -1 for l in chain.from_iterable([p[1] for p in pieces])],
+                          dtype=np.int64)
+            rows_c = np.arange(npieces)
+        else:
+            lk = np.full(E, -2, dtype=np.int64)
+            lk[np.flatnonzero(active[epi])] = [l[1] if l[0] == "k" else -1 for l in
+                                               chain.from_iterable([pieces[i][1] for i in sel.tolist()])]
+            rows_c = sel
+        Ls = L[rows_c]
+        if len(rows_c):
+            idx = starts[rows_c][:, None] + np.minimum(np.arange(int(Ls.max()))[None, :], (Ls - 1)[:, None])
+            acc = np.add.accumulate(Vn[ea[idx]], axis=1)[np.arange(len(rows_c)), Ls - 1] + 0.0
+        else:
+            acc = np.zeros((0, 3))
+        if sel is None:
+            C = acc / L[:, None]
+            self.cent = C.tolist()  # per piece: centroid [x, y, z] (for the seeds)
+        else:
+            C = np.zeros((npieces, 3))
+            C[sel] = acc / Ls[:, None]
+            cent = [None] * npieces
+            for i, c in zip(sel.tolist(), C[sel].tolist()):
+                cent[i] = c
+            self.cent = cent
+        self._pieces = pieces
         if cuts:
             UT = np.array([c.ut for c in cuts], dtype=float)
             T0 = np.array([c.t0 for c in cuts], dtype=float)
@@ -1214,8 +1319,6 @@ class _Graph:
             ov = np.minimum(hi, t1) - np.maximum(lo, t0)
             return ov > merge, (lo >= t0 - merge) & (hi <= t1 + merge)
 
-        nv = len(V)
-        ekey = np.minimum(ea, eb) * nv + np.maximum(ea, eb)
         barriers: Dict[int, set] = {}
         if cuts:
             # contacts of original edges with the intersections of their face (G8). An edge
@@ -1237,7 +1340,7 @@ class _Graph:
             fng = np.bincount(cf[order[gst]], minlength=nf)  # per face: its planes, first one
             fgo = np.cumsum(fng) - fng
             eng = fng[fo[epi]]
-            rsel = np.nonzero((lk < 0) & (eng > 0))[0]
+            rsel = np.nonzero((lk == -1) & (eng > 0))[0]
             if len(rsel):
                 ng = eng[rsel]
                 rows = np.repeat(rsel, ng)
@@ -1271,11 +1374,13 @@ class _Graph:
             if len(csel):
                 K = len(cuts)
                 lg = pc.line_group
-                # every line group once (cuts of one group share its list)
+                k0 = lk[csel]
+                # every line group of these edges' cuts once (cuts of one group share its list)
                 flat, where = [], {}
                 glen = np.zeros(K, dtype=np.int64)
                 goff = np.zeros(K, dtype=np.int64)
-                for k, grp in lg.items():
+                for k in np.unique(k0).tolist():
+                    grp = lg[k]
                     o = where.get(id(grp))
                     if o is None:
                         o = where[id(grp)] = len(flat)
@@ -1283,7 +1388,6 @@ class _Graph:
                     glen[k] = len(grp)
                     goff[k] = o
                 gflat = np.array(flat, dtype=np.int64)
-                k0 = lk[csel]
                 nk = glen[k0]
                 rows = np.repeat(csel, nk)
                 first = np.cumsum(nk) - nk
@@ -1303,42 +1407,18 @@ class _Graph:
             K1 = len(cuts)
             both = np.unique(np.concatenate(touch_p) * K1 + np.concatenate(touch_k))
             tp, tk = both // K1, (both % K1).tolist()
-            ends = np.cumsum(np.bincount(tp, minlength=npieces)).tolist()
-            b0 = 0
-            for pi, b1 in enumerate(ends):
-                if b1 > b0:
-                    touch[pi] = tk[b0:b1]
-                b0 = b1
+            cnt = np.bincount(tp, minlength=npieces)
+            has = np.flatnonzero(cnt)
+            ends = np.cumsum(cnt)[has]
+            for pi, b0, b1 in zip(has.tolist(), (ends - cnt[has]).tolist(), ends.tolist()):
+                touch[pi] = tk[b0:b1]
         self.touch = touch
-        # adjacency over shared edges; an edge within several intersections on one line (one
-        # plane, several faces) is one barrier: closed when the other unit arrived at any
-        order = np.argsort(ekey, kind="stable")
-        sk = ekey[order]
-        brk = np.nonzero(np.diff(sk))[0] + 1
-        gs = np.diff(np.concatenate(([0], brk, [E])))
-        gst = np.concatenate(([0], brk))
-        multi = np.nonzero(gs >= 2)[0]
-        if not len(multi):
+        # adjacency over shared edges (of the active pieces); an edge within several
+        # intersections on one line (one plane, several faces) is one barrier: closed when
+        # the other unit arrived at any
+        if not len(p):
             return
         owner = np.asarray(pc.U.owner, dtype=np.int64)
-        pairs_e = []  # (edge x, edge y) sharing a vertex pair, x before y
-        two = multi[gs[multi] == 2]
-        ex, ey = order[gst[two]], order[gst[two] + 1]
-        more = multi[gs[multi] > 2]
-        if len(more):
-            mx, my = [], []
-            for g in more.tolist():
-                es = order[gst[g]:gst[g] + gs[g]].tolist()
-                for x in range(len(es)):
-                    for y in range(x + 1, len(es)):
-                        mx.append(es[x])
-                        my.append(es[y])
-            ex = np.concatenate([ex, np.array(mx, dtype=np.int64)])
-            ey = np.concatenate([ey, np.array(my, dtype=np.int64)])
-        p, q = epi[ex], epi[ey]
-        keep = p != q
-        ex, p, q = ex[keep], p[keep], q[keep]
-        self._pairs = (p, q)
         fp, fq = fo[p], fo[q]
         same = (fp == fq) | (owner[fp] == owner[fq])
         a, b = np.minimum(ea[ex], eb[ex]), np.maximum(ea[ex], eb[ex])
@@ -1358,6 +1438,13 @@ class _Graph:
             bar = bar_of.get(key) if sm else None
             adj[pp].append((qq, bar, mid, w1, w2, m))
             adj[qq].append((pp, bar, mid, w2, w1, m))
+
+    def centroid(self, pi):
+        """The centroid of piece ``pi`` (the same bits as the arrays above give)."""
+        c = self.cent[pi]
+        if c is None:
+            c = self.cent[pi] = list(_centroid([self.V[i] for i in self._pieces[pi][0]]))
+        return c
 
     @property
     def comp(self) -> List[int]:
@@ -1434,7 +1521,7 @@ def _seeds(ctx: _Context, U: _Unit, pc: _Pieces, gr: _Graph):
         cand = by_owner.get(f)
         if cand:
             pi = piece_of(f, cand)
-            seeds.append((_norm(_sub(ctx.Pt[f], gr.cent[pi])), pi))
+            seeds.append((_norm(_sub(ctx.Pt[f], gr.centroid(pi))), pi))
     if not U.loose:
         seeded = {gr.comp[pi] for _, pi in seeds}
         kp = ctx.P[U.kernels[0]]
@@ -1448,14 +1535,33 @@ def _seeds(ctx: _Context, U: _Unit, pc: _Pieces, gr: _Graph):
                                                int(ctx.rank[o])))
             pi = piece_of(f, [q for q in by_owner[f] if gr.comp[q] == comp])
             p = tuple(ctx.P[f].tolist())
-            seeds.append((float(np.linalg.norm(ctx.P[f] - kp)) + _norm(_sub(p, gr.cent[pi])), pi))
+            seeds.append((float(np.linalg.norm(ctx.P[f] - kp)) + _norm(_sub(p, gr.centroid(pi))), pi))
     return seeds
 
 
-def _flood(ctx: _Context, units, sides, graphs, cuts):
+class _Passive(Exception):
+    """A unit arrived at an intersection of the other unit's passive pieces (_flood)."""
+
+
+def _flood(ctx: _Context, units, sides, graphs, cuts, seeds=None) -> bool:
     """The propagation of G6: instantaneous floods inside barrier-bounded regions, fronts
-    at barriers taken in order of geodesic distance."""
+    at barriers taken in order of geodesic distance. Returns False, with nothing decided,
+    when a graph with passive pieces (:class:`_Graph` ``near``) cannot be used.
+
+    Passive components are not flooded piece by piece. Their result is known without it,
+    as long as the other unit never arrives at an intersection of theirs: a piece touches
+    only intersections of its own face, so the other unit's fronts are then never closed or
+    left open because of a passive piece, and the passive component's own fronts are all
+    open (the other unit is never there), so its flood goes over every edge: it keeps
+    exactly its connected components (over all edges) that hold a seed. Nothing else
+    depends on it (its fronts only flood itself), so the active pieces are flooded as
+    before. As soon as the other unit arrives at a passive intersection, False is returned
+    and the caller floods again with full graphs. (The front counters in ``ctx.stats`` count the
+    fronts of the active pieces.)"""
+    if seeds is None:
+        seeds = [_seeds(ctx, units[u], sides[u], graphs[u]) for u in (0, 1)]
     arrived = [set(), set()]
+    closed = opened = 0
     fronts = []
     q = ctx.quantum
 
@@ -1466,6 +1572,7 @@ def _flood(ctx: _Context, units, sides, graphs, cuts):
         reached, adj, touch, dist = gr.reached, gr.adj, gr.touch, gr.dist
         got = arrived[u]
         rank = units[u].rank
+        watch = graphs[1 - u].passive_cuts
         pop, push = heapq.heappop, heapq.heappush
         while heap:
             d, pi = pop(heap)
@@ -1473,7 +1580,11 @@ def _flood(ctx: _Context, units, sides, graphs, cuts):
                 continue
             reached[pi] = True
             dist[pi] = d
-            got.update(touch[pi])
+            tp = touch[pi]
+            if tp:
+                got.update(tp)
+                if watch and not watch.isdisjoint(tp):
+                    raise _Passive  # arrived at a passive intersection of the other unit
             # adj entries: neighbour, barrier, edge midpoint, centroid -> midpoint,
             # midpoint -> neighbour's centroid, midpoint in quanta
             for qj, bar, mid, w1, w2, mq in adj[pi]:
@@ -1485,19 +1596,39 @@ def _flood(ctx: _Context, units, sides, graphs, cuts):
                 else:
                     push(fronts, ((int(round(dm / q)), mq, rank, u, qj), qj, bar, dm, mid, w2))
 
+    try:
+        for u in (0, 1):
+            act = graphs[u].active
+            flood(u, seeds[u] if act is None else [x for x in seeds[u] if act[x[1]]])
+        while fronts:
+            key, qj, bar, dm, mid, w2 = heapq.heappop(fronts)
+            u = key[3]
+            gr = graphs[u]
+            if gr.reached[qj]:
+                continue
+            if any(k in arrived[1 - u] for k in bar):
+                closed += 1
+                continue  # closed intersection
+            opened += 1
+            flood(u, [(dm + w2, qj)])
+    except _Passive:
+        return False
     for u in (0, 1):
-        flood(u, _seeds(ctx, units[u], sides[u], graphs[u]))
-    while fronts:
-        key, qj, bar, dm, mid, w2 = heapq.heappop(fronts)
-        u = key[3]
         gr = graphs[u]
-        if gr.reached[qj]:
+        act = gr.active
+        if act is None:
             continue
-        if any(k in arrived[1 - u] for k in bar):
-            ctx.stats["closed_fronts"] += 1
-            continue  # closed intersection
-        ctx.stats["open_fronts"] += 1
-        flood(u, [(dm + w2, qj)])
+        comp = gr.comp
+        held = {comp[pi] for _, pi in seeds[u] if not act[pi]}
+        reached = gr.reached
+        passive = np.flatnonzero(~act).tolist()
+        ctx.stats["passive_pieces"] += len(passive)
+        for pi in passive:
+            if comp[pi] in held:
+                reached[pi] = True
+    ctx.stats["closed_fronts"] += closed
+    ctx.stats["open_fronts"] += opened
+    return True
 
 
 def _rebuild(U: _Unit, pc: _Pieces, keep):

@@ -1,0 +1,90 @@
+"""Passive components (groups.PASSIVE) change no result.
+
+In a pair of units, the components of the side with more pieces that hold no kernel point of
+the other unit are *passive*: they get no contacts, barriers or adjacency and are not flooded;
+they keep their connected components that hold a seed, which is what the flood gives them
+as long as the other unit never arrives at one of their intersections. When it does, the
+pair is flooded again in full. Both outcomes occur below (the benchmark uses the shortcut in
+every pair; random trees also fall back), and every mesh must equal, bit for bit, the mesh of
+the plain flood of every piece (``PASSIVE = False``).
+"""
+
+import os
+import random
+import sys
+
+from FacetonWorkbench.bounding import Faceton, Group, bound
+from FacetonWorkbench.bounding import groups as G
+from FacetonWorkbench.bounding.presets import make_preset
+from FacetonWorkbench.bounding.transform import Pose, rotation_axis_angle
+
+ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)))))
+sys.path.insert(0, os.path.join(ROOT, "bench"))
+
+import bench_groups  # noqa: E402
+
+AXES = [(1, 0, 0), (-1, 0, 0), (0, 1, 0), (0, -1, 0), (0, 0, 1), (0, 0, -1)]
+
+
+def _facetons(r, prefix):
+    out = []
+    for k in range(r.randint(1, 4)):
+        p = tuple(500.0 * r.randint(-6, 6) for _ in range(2)) + (500.0 * r.randint(0, 6),)
+        nrm = r.choice(AXES) if r.random() < 0.5 else tuple(r.uniform(-1, 1) for _ in range(3))
+        if sum(c * c for c in nrm) < 1e-3:
+            nrm = (0.0, 0.0, 1.0)
+        out.append(Faceton(f"{prefix}f{k}", p, nrm))
+    return out
+
+
+def _tree(r, prefix="g", depth=1):
+    kids = _facetons(r, prefix)
+    if depth < 4:
+        for i in range(r.randint(0, 2)):
+            kids.append(_tree(r, f"{prefix}{i}.", depth + 1))
+    if r.randint(0, 4) == 0:
+        kind = r.choice(["dual", "triple_beam", "triple_corner", "quad_pillar", "cylinder"])
+        pos = tuple(500.0 * r.randint(-4, 4) for _ in range(2)) + (500.0 * r.randint(0, 4),)
+        params = {"scale": 300.0 * r.randint(1, 6)}
+        if kind == "cylinder":
+            params["segments"] = r.randint(3, 9)
+        kids.append(make_preset(kind, f"{prefix}p", Pose(pos, rotation_axis_angle((0, 0, 1), 15 * r.randint(0, 23))),
+                                **params))
+    return Group(prefix.rstrip(".") or "g", tuple(kids), r.choice([f.name for f in kids if isinstance(f, Faceton)]))
+
+
+def _same(a, b):
+    assert a.vertices.tobytes() == b.vertices.tobytes()
+    assert list(a.faces) == list(b.faces)
+    assert list(a.owners) == list(b.owners)
+    assert list(a.edge_sources) == list(b.edge_sources)
+    assert tuple(a.box_faces) == tuple(b.box_faces)
+    assert tuple(a.empty) == tuple(b.empty)
+
+
+def _both(tree, monkeypatch):
+    stats = {}
+    fast = bound(tree, stats=stats)
+    with monkeypatch.context() as m:
+        m.setattr(G, "PASSIVE", False)
+        full_stats = {}
+        full = bound(tree, stats=full_stats)
+    assert "passive_pieces" not in full_stats and "passive_retries" not in full_stats
+    _same(fast, full)
+    return stats
+
+
+def test_benchmark_passive_equals_full(monkeypatch):
+    plain, groups = bench_groups.scene()
+    stats = _both(Group("house", tuple(plain) + tuple(groups)), monkeypatch)
+    assert stats["passive_pieces"] > 0
+
+
+def test_random_trees_passive_equals_full(monkeypatch):
+    used = retried = 0
+    for k in range(80):
+        tree = _tree(random.Random(7000 + k))
+        stats = _both(Group("root", tree.children), monkeypatch)
+        used += stats.get("passive_pieces", 0) > 0
+        retried += stats.get("passive_retries", 0) > 0
+    assert used > 0 and retried > 0  # both outcomes were exercised

@@ -268,7 +268,9 @@ class TestSnapper(unittest.TestCase):
 class TestReplayThroughPoseStream(BindingCase):
     """The real threaded path headless: ReplaySource -> PoseStream, polled on this thread."""
 
-    def test_threaded_replay_places_the_roof(self):
+    def start_roof_replay(self):
+        """The roof session replayed at 4x through a real PoseStream into a started Binding;
+        returns (stream, binding, deadline): 20 s, a bound for a slow machine, not a check."""
         from FacetonWorkbench.devices import PoseStream, open_source
         path = os.path.join(self.tmp, "roof.jsonl")
         write_session(path, roof_session())
@@ -276,7 +278,20 @@ class TestReplayThroughPoseStream(BindingCase):
         b = binding.Binding(self.model, mode="absolute")
         b.start()
         stream.start()
-        deadline = time.monotonic() + 20.0         # a bound for a slow machine, not a check
+        return stream, b, time.monotonic() + 20.0
+
+    def assert_placed_at_the_press(self, b):
+        """One roof placed, where the device was when "place" was pressed (the top of the
+        rise), even if newer poses had overtaken that one before the consumer looked."""
+        b.close()
+        self.assertTrue(self.model.Closed)
+        placed = [o for o in self.model.Group if o.Label not in self.f]
+        self.assertEqual(len(placed), 1)
+        self.assertTrue(placed[0].Placement.Base.isEqual(FreeCAD.Vector(2000, 1500, 2500),
+                                                         1e-6), placed[0].Placement.Base)
+
+    def test_threaded_replay_places_the_roof(self):
+        stream, b, deadline = self.start_roof_replay()
         drained = False
         try:
             # what the GUI's timer does: apply in arrival order until the replay has ended
@@ -290,27 +305,13 @@ class TestReplayThroughPoseStream(BindingCase):
             self.assertTrue(stream.stop(timeout=2.0), "the device threads must end")
         self.assertTrue(drained, "the replay ended and was handed over")
         self.assertEqual(b.last_device.position, (2000.0, 2000.0, 2500.0), "the last pose")
-        b.close()
-        self.assertTrue(self.model.Closed)
-        placed = [o for o in self.model.Group if o.Label not in self.f]
-        self.assertEqual(len(placed), 1)
-        # placed where the device was when "place" was pressed: the top of the rise, even
-        # if newer poses had overtaken that one before this loop came round
-        self.assertTrue(placed[0].Placement.Base.isEqual(FreeCAD.Vector(2000, 1500, 2500),
-                                                         1e-6), placed[0].Placement.Base)
+        self.assert_placed_at_the_press(b)
 
     def test_a_late_consumer_still_places_where_the_button_was(self):
         # the whole session is played and handed over before this thread looks once (a
         # GUI busy with a recompute): the newest pose is past the place, yet the roof goes
         # where the device was when "place" was pressed
-        from FacetonWorkbench.devices import PoseStream, open_source
-        path = os.path.join(self.tmp, "roof.jsonl")
-        write_session(path, roof_session())
-        stream = PoseStream(open_source("replay:" + path + "?speed=4"), rate_hz=200)
-        b = binding.Binding(self.model, mode="absolute")
-        b.start()
-        stream.start()
-        deadline = time.monotonic() + 20.0         # a bound for a slow machine, not a check
+        stream, b, deadline = self.start_roof_replay()
         try:
             while not stream.drained() and time.monotonic() < deadline:
                 time.sleep(0.005)
@@ -319,12 +320,7 @@ class TestReplayThroughPoseStream(BindingCase):
             self.assertEqual(binding.apply_stream(b, stream), 4)   # 2 events, 2 poses
         finally:
             self.assertTrue(stream.stop(timeout=2.0), "the device threads must end")
-        b.close()
-        self.assertTrue(self.model.Closed)
-        placed = [o for o in self.model.Group if o.Label not in self.f]
-        self.assertEqual(len(placed), 1)
-        self.assertTrue(placed[0].Placement.Base.isEqual(FreeCAD.Vector(2000, 1500, 2500),
-                                                         1e-6), placed[0].Placement.Base)
+        self.assert_placed_at_the_press(b)
 
 
 def run():

@@ -1151,7 +1151,7 @@ def _bound_pair(ctx: _Context, A: _Unit, B: _Unit, lines: list) -> bool:
         for gr in graphs:
             gr.reached = [False] * len(gr.reached)
             gr.dist = [math.inf] * len(gr.dist)
-        _flood(ctx, [A, B], sides, graphs, cuts, seeds)
+        _flood(ctx, [A, B], sides, graphs, cuts)  # seeds again: all exact now
     t4 = time.perf_counter()
     changed = False
     for U, pc, gr in zip((A, B), sides, graphs):
@@ -1180,7 +1180,8 @@ class _Graph:
     component over all edges (computed when asked).
 
     ``near`` (optional): the other unit's kernel points. Then only the connected components
-    (over all edges) whose bounding box holds one of them, grown by ``merge``, are *active*:
+    (over all edges) whose bounding box holds one of them, grown by ``merge``, are *active*
+    (all are when none holds one: the other unit then likely reaches them anyway):
     contacts, barriers and adjacency are computed for their pieces alone; ``active`` (per
     piece, or None when all are) and ``passive_cuts`` (the intersections on a face with a
     passive piece) say which. :func:`_flood` shows that the result is unchanged (or rebuilds
@@ -1260,7 +1261,7 @@ class _Graph:
             kp = np.asarray(near, dtype=float)
             inside = ((kp[None, :, :] >= clo[:, None, :] - merge) &
                       (kp[None, :, :] <= chi[:, None, :] + merge)).all(axis=2).any(axis=1)
-            if not inside.all():
+            if inside.any() and not inside.all():
                 act_c = np.zeros(npieces, dtype=bool)
                 act_c[roots[inside]] = True
                 active = act_c[comp]
@@ -1482,7 +1483,11 @@ def _point_poly_dist(p, pts, n, inward=None) -> float:
 
 
 def _seeds(ctx: _Context, U: _Unit, pc: _Pieces, gr: _Graph):
-    """Seed pieces of a unit with their starting distances (G6, G7)."""
+    """Seed pieces of a unit with their starting distances (G6, G7).
+
+    When ``gr`` has passive pieces, a seed whose candidates all lie in one passive component
+    is given as (0.0, its first candidate): :func:`_flood` only asks which component holds
+    it, and a full flood computes the seeds again."""
     by_owner: Dict[int, List[int]] = defaultdict(list)
     owner = U.owner
     for pi, p in enumerate(pc.pieces):
@@ -1516,10 +1521,27 @@ def _seeds(ctx: _Context, U: _Unit, pc: _Pieces, gr: _Graph):
                 return pi
         return min(cand, key=lambda pi: (dist(p, pi, n), pi))
 
+    act = gr.active
+    gcomp = gr.comp if act is not None else None
+
+    def passive(cand):
+        """True when the candidates all lie in one passive component."""
+        c0 = cand[0]
+        if act[c0]:
+            return False
+        k = gcomp[c0]
+        for pi in cand:
+            if gcomp[pi] != k:
+                return False
+        return True
+
     seeds = []
     for f in U.kernels:
         cand = by_owner.get(f)
         if cand:
+            if act is not None and passive(cand):
+                seeds.append((0.0, cand[0]))
+                continue
             pi = piece_of(f, cand)
             seeds.append((_norm(_sub(ctx.Pt[f], gr.centroid(pi))), pi))
     if not U.loose:
@@ -1533,7 +1555,11 @@ def _seeds(ctx: _Context, U: _Unit, pc: _Pieces, gr: _Graph):
                 continue
             f = min(comps[comp], key=lambda o: (int(round(float(np.linalg.norm(ctx.P[o] - kp)) / ctx.quantum)),
                                                int(ctx.rank[o])))
-            pi = piece_of(f, [q for q in by_owner[f] if gr.comp[q] == comp])
+            cand = [q for q in by_owner[f] if gr.comp[q] == comp]
+            if act is not None and passive(cand):
+                seeds.append((0.0, cand[0]))
+                continue
+            pi = piece_of(f, cand)
             p = tuple(ctx.P[f].tolist())
             seeds.append((float(np.linalg.norm(ctx.P[f] - kp)) + _norm(_sub(p, gr.centroid(pi))), pi))
     return seeds
@@ -1746,18 +1772,21 @@ def _clean(ids, srcs, vt, normal, merge):
         stack.append((f[i:j], s[i:j]))
         stack.append((f[:i] + f[j:], s[:i] + s[j:]))
     out = []
-    n = tuple(float(c) for c in normal)
+    n0, n1, n2 = (float(c) for c in normal)
     for f, s in loops:
         if len(f) < 3:
             continue
         P = [vt[i] for i in f]
-        acc = (0.0, 0.0, 0.0)
+        # area about n and perimeter (_cross, _norm(_sub) and _dot inlined, same order)
+        x0 = x1 = x2 = 0.0
         per = 0.0
-        for k in range(len(P)):
-            c = _cross(P[k], P[(k + 1) % len(P)])
-            acc = (acc[0] + c[0], acc[1] + c[1], acc[2] + c[2])
-            per += _norm(_sub(P[(k + 1) % len(P)], P[k]))
-        if abs(0.5 * _dot(acc, n)) <= merge * per:
+        for (a0, a1, a2), (b0, b1, b2) in zip(P, P[1:] + P[:1]):
+            x0 += a1 * b2 - a2 * b1
+            x1 += a2 * b0 - a0 * b2
+            x2 += a0 * b1 - a1 * b0
+            e0, e1, e2 = b0 - a0, b1 - a1, b2 - a2
+            per += math.sqrt(e0 * e0 + e1 * e1 + e2 * e2)
+        if abs(0.5 * (x0 * n0 + x1 * n1 + x2 * n2)) <= merge * per:
             continue
         out.append((f, s))
     return out
@@ -1894,14 +1923,17 @@ def _union(verts, fa, sa, fb, sb, n, tol):
 
     Both faces are first wound counter-clockwise about ``n``; the union's boundary is a's
     path from the chain's first vertex round to its last, then b's path back."""
+    n0, n1, n2 = n
+
     def ccw(f, s):
+        # the sum of cross(P[k], P[k + 1]) and its dot with n, as _cross and _dot compute them
         P = [verts[i] for i in f]
-        m = len(P)
-        acc = (0.0, 0.0, 0.0)
-        for k in range(m):
-            c = _cross(P[k], P[(k + 1) % m])
-            acc = (acc[0] + c[0], acc[1] + c[1], acc[2] + c[2])
-        if _dot(acc, n) < 0:
+        x0 = x1 = x2 = 0.0
+        for (a0, a1, a2), (b0, b1, b2) in zip(P, P[1:] + P[:1]):
+            x0 += a1 * b2 - a2 * b1
+            x1 += a2 * b0 - a0 * b2
+            x2 += a0 * b1 - a1 * b0
+        if x0 * n0 + x1 * n1 + x2 * n2 < 0:
             return f[::-1], s[::-1][1:] + s[::-1][:1]
         return list(f), list(s)
 
@@ -1933,12 +1965,11 @@ def _union(verts, fa, sa, fb, sb, n, tol):
     if len(out) < 3 or len(set(out)) != len(out):
         return None
     P = [verts[i] for i in out]
-    m = len(P)
-    E = [_sub(P[(k + 1) % m], P[k]) for k in range(m)]
-    L = [_norm(e) for e in E]
-    for k in range(m):
-        j = (k + 1) % m
-        if _dot(_cross(E[k], E[j]), n) < -tol * (L[k] + L[j]):
+    # every corner turns left within tol (_sub, _norm, _cross and _dot inlined, same order)
+    E = [(q0 - p0, q1 - p1, q2 - p2) for (p0, p1, p2), (q0, q1, q2) in zip(P, P[1:] + P[:1])]
+    L = [math.sqrt(e0 * e0 + e1 * e1 + e2 * e2) for e0, e1, e2 in E]
+    for (a0, a1, a2), (b0, b1, b2), la, lb in zip(E, E[1:] + E[:1], L, L[1:] + L[:1]):
+        if (a1 * b2 - a2 * b1) * n0 + (a2 * b0 - a0 * b2) * n1 + (a0 * b1 - a1 * b0) * n2 < -tol * (la + lb):
             return None
     return out, out_s
 

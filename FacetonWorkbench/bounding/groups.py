@@ -792,9 +792,11 @@ class _Pieces:
         else:
             self.pk = []
         owner = U.owner
+        ckey = [c.key for c in cuts].__getitem__
+        Nt = ctx.Nt  # the owners' normals as tuples (N.tolist() rows)
         for fi, ks in self.face_cuts.items():
-            ks.sort(key=lambda k: cuts[k].key)
-            fn = tuple(ctx.N[owner[fi]].tolist())
+            ks.sort(key=ckey)
+            fn = Nt[owner[fi]]
             for k in ks:
                 self._apply(fi, k, by_face, fn)
             groups: Dict[int, List[int]] = defaultdict(list)
@@ -802,12 +804,10 @@ class _Pieces:
                 groups[self.pk[k]].append(k)
             # the cut edges of the face's pieces by cut, in piece and edge order
             on_cut: Dict[int, list] = defaultdict(list)
-            r = 0
-            for pi in by_face[fi]:
-                for i, lab in enumerate(pieces[pi][1]):
-                    if lab[0] == "k":
-                        on_cut[lab[1]].append((r, pi, i))
-                        r += 1
+            ce = [(pi, i, lab[1]) for pi in by_face[fi] for i, lab in enumerate(pieces[pi][1])
+                  if lab[0] == "k"]
+            for r, (pi, i, k) in enumerate(ce):
+                on_cut[k].append((r, pi, i))
             for g in groups.values():
                 for k in g:
                     self.line_group[k] = g
@@ -1853,30 +1853,43 @@ def _t_junctions(ctx, verts, faces, srcs, lines):
         cand = sorted({fi for v in onset for fi in v2f[v]})
         for fi in cand:
             f = faces[fi]
-            fset = set(f)
             m = len(f)
-            new_f, new_s = [], []
-            changed = False
+            ins = None  # edge index -> the vertices inside it, in order from its start
+            fset = None
             for k in range(m):
-                a, b = f[k], f[(k + 1) % m]
-                new_f.append(a); new_s.append(srcs[fi][k])
-                if a in onset and b in onset:
-                    ta, tb = tv[a], tv[b]
-                    lo, hi = min(ta, tb), max(ta, tb)
-                    inner = [(x, v) for x, v in along[bisect_right(ts, lo + tol):bisect_left(ts, hi - tol)]
-                             if v not in fset]
-                    if inner:
-                        if ta > tb:
-                            inner.reverse()
-                        for _, v in inner:
-                            new_f.append(v); new_s.append(srcs[fi][k])
-                        changed = True
-            if changed:
-                faces[fi] = new_f
-                srcs[fi] = new_s
-                for v in new_f:
-                    if fi not in v2f[v]:
-                        v2f[v].append(fi)
+                a = f[k]
+                if a not in onset:
+                    continue
+                b = f[k + 1] if k + 1 < m else f[0]
+                if b not in onset:
+                    continue
+                if fset is None:
+                    fset = set(f)
+                ta, tb = tv[a], tv[b]
+                lo, hi = min(ta, tb), max(ta, tb)
+                inner = [v for x, v in along[bisect_right(ts, lo + tol):bisect_left(ts, hi - tol)]
+                         if v not in fset]
+                if inner:
+                    if ta > tb:
+                        inner.reverse()
+                    if ins is None:
+                        ins = {}
+                    ins[k] = inner
+            if ins is None:
+                continue
+            sf = srcs[fi]
+            new_f, new_s = [], []
+            for k in range(m):
+                new_f.append(f[k]); new_s.append(sf[k])
+                put = ins.get(k)
+                if put:
+                    for v in put:
+                        new_f.append(v); new_s.append(sf[k])
+            faces[fi] = new_f
+            srcs[fi] = new_s
+            for v in new_f:
+                if fi not in v2f[v]:
+                    v2f[v].append(fi)
 
 
 def _merge_coplanar(ctx, verts, faces, owners, srcs):

@@ -117,7 +117,6 @@ BOX_SOURCE = ""
 PASSIVE = True
 
 
-
 # -- small-vector helpers (pure Python: the polygons have 3 to ~12 vertices, and per-call
 # numpy overhead would dominate)
 def _dot(a, b):
@@ -554,7 +553,7 @@ def _no_cyclic_gc():
 
     Bounding a tree allocates hundreds of thousands of small tuples and lists (pieces,
     labels, graph entries) that are all alive until the group's mesh is built; the collector
-    would walk them again and again (about a tenth of the benchmark's time) and find almost
+    would walk them again and again (about a tenth of the benchmark's time) and find
     little, since the code makes few reference cycles. Reference counting still frees
     everything as usual; only the cycle search waits until the call returns."""
     was = gc.isenabled()

@@ -137,7 +137,7 @@ def build_one(scene_path: str, out_dir: str, ifc_type: str, png: bool = True) ->
     """
     FreeCAD = import_freecad()
     from .bounding.scene import load_scene
-    from . import bim, docio, render, shapes
+    from . import bim, docio, render
     from .objects.group import mesh_of
 
     timings: Dict[str, float] = {}

@@ -17,7 +17,6 @@ members and kernel, all named by Label (made unique when two Labels collide).
 
 from __future__ import annotations
 
-import math
 import os
 from typing import Dict, List
 
@@ -43,7 +42,7 @@ def _placement_of_pose(pose) -> "FreeCAD.Placement":
 
 def model_from_scene(scene: Scene, doc=None, name: str = "Building", where: str = "scene"):
     """Build a FacetonModel holding the scene's tree; returns the model (not recomputed)."""
-    from .bounding import Faceton, Group
+    from .bounding import Faceton
     from .bounding.transform import pose_from_dict
 
     try:

@@ -20,7 +20,6 @@ Steps
 
 from __future__ import annotations
 
-from collections import deque
 from itertools import chain
 
 import numpy as np
@@ -99,7 +98,6 @@ def _padded(n, polys, labels):
 
 def _assemble(setup, V, cnt, L, sets: _Sets | None = None) -> list:
     """The steps of the module docstring; returns one Mesh, or one per set of ``sets``."""
-    names = setup.names
     n, width = cnt.shape[0], V.shape[1]
     nsets = 1 if sets is None else len(sets.setups)
     set_of = np.zeros(n, dtype=np.int64) if sets is None else sets.set_of

@@ -95,7 +95,7 @@ from collections import defaultdict
 from contextlib import contextmanager
 from itertools import chain
 from dataclasses import dataclass, field
-from typing import Dict, List, Optional, Sequence, Tuple
+from typing import Dict, List, Optional, Sequence
 
 import numpy as np
 
@@ -1512,7 +1512,7 @@ def _seeds(ctx: _Context, U: _Unit, pc: _Pieces, gr: _Graph):
         p = ctx.Pt[f]
         n = ctx.Nt[f]
         p0, p1, p2 = p
-        box, pieces = pc.box, pc.pieces
+        box = pc.box
         for pi in cand:  # pieces whose box holds the point are tried first
             lo, hi = box[pi]
             if lo[0] - tol <= p0 <= hi[0] + tol and lo[1] - tol <= p1 <= hi[1] + tol and \

@@ -27,7 +27,7 @@ from typing import List, Optional
 import numpy as np
 
 import FreeCAD
-import Part
+import Part  # noqa: F401  (loads the Part module: the proxies are Part::FeaturePython objects)
 
 from .. import bounding
 from .. import shapes

@@ -796,8 +796,7 @@ class _Pieces:
         for fi, ks in self.face_cuts.items():
             ks.sort(key=ckey)
             fn = Nt[owner[fi]]
-            for k in ks:
-                self._apply(fi, k, by_face, fn)
+            self._apply(fi, ks, by_face, fn)
             groups: Dict[int, List[int]] = defaultdict(list)
             for k in ks:
                 groups[self.pk[k]].append(k)
@@ -832,59 +831,63 @@ class _Pieces:
                 self._Va = np.concatenate([Va, np.array(self.V[len(Va):], dtype=float).reshape(-1, 3)])
         return self._Va
 
-    def _apply(self, fi, k, by_face, fn):
-        """Split the pieces of face ``fi`` (normal ``fn``) that S_k enters by the plane of
-        intersection k."""
+    def _apply(self, fi, ks, by_face, fn):
+        """Split the pieces of face ``fi`` (normal ``fn``) by the planes of its intersections
+        ``ks``, in that order: each cut splits the pieces that its S enters.
+
+        One call per face (not per cut): the loop invariants are looked up once, and a
+        piece is skipped as soon as its box misses S or lies on one side of the plane."""
         eps = self.ctx.eps
         m = self.ctx.merge
-        c = self.cuts[k]
-        n = self.cn[k]
-        n0, n1, n2 = n
-        d = self.cd[k]
-        A, B = c.A, c.B
-        slo0, slo1, slo2 = self.slo[k]
-        shi0, shi1, shi2 = self.shi[k]
-        a0, a1, a2 = 0.5 * abs(n0), 0.5 * abs(n1), 0.5 * abs(n2)
         half = 0.5 * eps
-        out = []
+        cuts, cn, cd, slo, shi, cut_src = self.cuts, self.cn, self.cd, self.slo, self.shi, self.cut_src
         V, box, pieces, inw = self.V, self.box, self.pieces, self._inw
-        for pi in by_face[fi]:
-            lo, hi = box[pi]
-            l0, l1, l2 = lo
-            h0, h1, h2 = hi
-            # S can only enter a piece whose bounding box it meets
-            if (l0 > shi0 or l1 > shi1 or l2 > shi2 or
-                    h0 < slo0 or h1 < slo1 or h2 < slo2):
+        inward, split = self.U.inward, self._split
+        for k in ks:
+            c = cuts[k]
+            n = cn[k]
+            n0, n1, n2 = n
+            d = cd[k]
+            slo0, slo1, slo2 = slo[k]
+            shi0, shi1, shi2 = shi[k]
+            a0, a1, a2 = 0.5 * abs(n0), 0.5 * abs(n1), 0.5 * abs(n2)
+            out = []
+            for pi in by_face[fi]:
+                (l0, l1, l2), (h0, h1, h2) = box[pi]
+                # S can only enter a piece whose bounding box it meets
+                if (l0 > shi0 or l1 > shi1 or l2 > shi2 or
+                        h0 < slo0 or h1 < slo1 or h2 < slo2):
+                    out.append(pi)
+                    continue
+                # a box on one side of the plane beyond eps / 2 holds a piece that the side
+                # test below skips (its vertices' distances are within the box's, up to
+                # rounding)
+                sc = ((l0 + h0) * n0 + (l1 + h1) * n1 + (l2 + h2) * n2) * 0.5 - d
+                r = (h0 - l0) * a0 + (h1 - l1) * a1 + (h2 - l2) * a2
+                if sc + r <= half or sc - r >= -half:
+                    out.append(pi)
+                    continue
+                ids, labs, srcs, _ = pieces[pi]
+                pts = [V[i] for i in ids]
+                s = [v[0] * n0 + v[1] * n1 + v[2] * n2 - d for v in pts]
+                if max(s) <= eps or min(s) >= -eps:
+                    out.append(pi)
+                    continue
+                w = inw.get(pi)
+                if w is None:
+                    w = inw[pi] = inward(ids, pts, fn)
+                if not _enters_inward(w, c.A, c.B, m):
+                    out.append(pi)
+                    continue
+                pos, neg = split(ids, labs, srcs, s, n, d, k, cut_src[k])
+                pieces[pi] = [pos[0], pos[1], pos[2], fi]
+                del inw[pi]
+                box[pi] = _bbox([V[i] for i in pos[0]])
                 out.append(pi)
-                continue
-            # a box on one side of the plane beyond eps / 2 holds a piece that the side test
-            # below skips (its vertices' distances are within the box's, up to rounding)
-            sc = ((l0 + h0) * n0 + (l1 + h1) * n1 + (l2 + h2) * n2) * 0.5 - d
-            r = (h0 - l0) * a0 + (h1 - l1) * a1 + (h2 - l2) * a2
-            if sc + r <= half or sc - r >= -half:
-                out.append(pi)
-                continue
-            ids, labs, srcs, _ = pieces[pi]
-            pts = [V[i] for i in ids]
-            s = [v[0] * n0 + v[1] * n1 + v[2] * n2 - d for v in pts]
-            if max(s) <= eps or min(s) >= -eps:
-                out.append(pi)
-                continue
-            w = inw.get(pi)
-            if w is None:
-                w = inw[pi] = self.U.inward(ids, pts, fn)
-            if not _enters_inward(w, A, B, m):
-                out.append(pi)
-                continue
-            pos, neg = self._split(ids, labs, srcs, s, n, d, k, self.cut_src[k])
-            pieces[pi] = [pos[0], pos[1], pos[2], fi]
-            del inw[pi]
-            box[pi] = _bbox([V[i] for i in pos[0]])
-            out.append(pi)
-            pieces.append([neg[0], neg[1], neg[2], fi])
-            box.append(_bbox([V[i] for i in neg[0]]))
-            out.append(len(pieces) - 1)
-        by_face[fi] = out
+                pieces.append([neg[0], neg[1], neg[2], fi])
+                box.append(_bbox([V[i] for i in neg[0]]))
+                out.append(len(pieces) - 1)
+            by_face[fi] = out
 
     def _vertex(self, lab, k, a, b, sa, sb, n, d):
         # keyed by the cutting *plane*: pieces of neighbouring faces cut by the same plane
@@ -1834,9 +1837,17 @@ def _t_junctions(ctx, verts, faces, srcs, lines):
     step = max(1, 200000 // max(1, len(verts)))
     for c in range(0, len(keep), step):
         sel = keep[c:c + step]
-        W = verts[None, :, :] - X0[sel][:, None, :]
-        T = np.matmul(W, U[sel][:, :, None])[:, :, 0]
-        off = W - T[:, :, None] * U[sel][:, None, :]
+        Xs, Us = X0[sel], U[sel]
+        # W = verts - x0 and off = W - T u per line, filled one coordinate at a time (the
+        # same subtractions and products as the broadcast over the last axis of 3, which is
+        # several times slower); T and D2 from the same arrays as before
+        W = np.empty((len(sel), len(verts), 3))
+        for j in range(3):
+            np.subtract(verts[:, j], Xs[:, j, None], out=W[:, :, j])
+        T = np.matmul(W, Us[:, :, None])[:, :, 0]
+        off = np.empty_like(W)
+        for j in range(3):
+            np.subtract(W[:, :, j], T * Us[:, j, None], out=off[:, :, j])
         D2 = np.einsum("lij,lij->li", off, off)
         for r in range(len(sel)):
             on = np.nonzero(D2[r] <= tol * tol)[0]

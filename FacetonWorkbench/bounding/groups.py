@@ -993,10 +993,12 @@ class _Pieces:
                 breaks[lab].append(vid)
 
     def _direction(self, lab):
+        """The direction of line ``lab`` as a tuple: an original edge's ``q - p`` (the
+        subtractions numpy would do, in Python floats), or the cut's unit direction."""
         if lab[0] == "e":
-            p, q = np.asarray(self.V[lab[1]]), np.asarray(self.V[lab[2]])
-            return q - p
-        return self.cuts[lab[1]].u
+            p, q = self.V[lab[1]], self.V[lab[2]]
+            return (float(q[0] - p[0]), float(q[1] - p[1]), float(q[2] - p[2]))
+        return self.cuts[lab[1]].ut
 
     def _insert_breaks(self):
         """Make the pieces conforming: every vertex made on a line (an original edge or a
@@ -1017,7 +1019,7 @@ class _Pieces:
         # the positions alone (for bisection)
         info = {}
         for lab, br in breaks.items():
-            u = tuple(np.asarray(self._direction(lab), float).tolist())
+            u = self._direction(lab)
             u0, u1, u2 = u
             proj = sorted([(V[x][0] * u0 + V[x][1] * u1 + V[x][2] * u2, x) for x in br])
             info[lab] = (u, merge * _norm(u), proj, [tx for tx, _ in proj])

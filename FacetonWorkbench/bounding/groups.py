@@ -731,7 +731,10 @@ def _find_cuts(ctx: _Context, A: _Unit, B: _Unit) -> List[_Cut]:
                 for f, g, x, uu, s0, s1, m_, a_, b_, ut in zip(
                     ia[hit].tolist(), ib[hit].tolist(), x0, uh, th0.tolist(), th1.tolist(), mid,
                     PA.tolist(), PB.tolist(), uh.tolist()))
-    out.owners = (oa[hit].tolist(), ob[hit].tolist())
+    out.owner_arr = (oa[hit], ob[hit])
+    out.owners = (out.owner_arr[0].tolist(), out.owner_arr[1].tolist())
+    out.face_arr = (ia[hit], ib[hit])
+    out.ut_arr, out.t0_arr, out.t1_arr = uh, th0, th1
     out.slo = (np.minimum(PA, PB) - m).tolist()
     out.shi = (np.maximum(PA, PB) + m).tolist()
     return out
@@ -740,7 +743,9 @@ def _find_cuts(ctx: _Context, A: _Unit, B: _Unit) -> List[_Cut]:
 class _Cuts(list):
     """The intersections of a pair (a list of :class:`_Cut`), with per cut, as lists: the
     owners of the two faces (``owners``: A's, B's) and the box of S grown by ``merge``
-    (``slo``, ``shi``)."""
+    (``slo``, ``shi``); as arrays (the values the cuts were made from, so the same as
+    arrays rebuilt from the cuts): the owners (``owner_arr``) and faces (``face_arr``: fa,
+    fb) and each S's direction and ends along it (``ut_arr``, ``t0_arr``, ``t1_arr``)."""
 
 
 class _Pieces:
@@ -1308,9 +1313,7 @@ class _Graph:
             self.cent = cent
         self._pieces = pieces
         if cuts:
-            UT = np.array([c.ut for c in cuts], dtype=float)
-            T0 = np.array([c.t0 for c in cuts], dtype=float)
-            T1 = np.array([c.t1 for c in cuts], dtype=float)
+            UT, T0, T1 = cuts.ut_arr, cuts.t0_arr, cuts.t1_arr
 
         def on_cuts(a, b, k):
             """Per (edge, cut): overlap length with S_k beyond merge, and whether the edge
@@ -1331,9 +1334,8 @@ class _Graph:
             # cutting plane of its face (planes equal bit for bit, so the same arithmetic as
             # per cut), and only the (edge, cut) pairs on the plane go on
             nf = len(pc.U.faces)
-            oo = np.asarray(pc.other_owner, dtype=np.int64)
-            cf = np.fromiter((c.fa if pc.side == 0 else c.fb for c in cuts), dtype=np.int64,
-                             count=len(cuts))
+            oo = cuts.owner_arr[1 - pc.side]
+            cf = cuts.face_arr[pc.side]
             key = cf * (ctx.nplanes + 1) + ctx.plane_id[oo]
             order = np.argsort(key, kind="stable")  # cuts by (face, plane)
             sk = key[order]

@@ -340,6 +340,17 @@ class _Context:
         self.plane_id = pid.reshape(-1).astype(np.int64)
         self.nplanes = int(self.plane_id.max()) + 1 if len(self.plane_id) else 0
         self.stats = defaultdict(float)
+        self._plane_keys = None
+
+    def plane_keys(self):
+        """Per faceton, computed once for the tree: the key of its plane (normal to 1e-9,
+        offset in units of ``merge``; coplanar cutting facetons share their cut vertices),
+        its normal as a tuple (``Nt``) and its offset as a float."""
+        if self._plane_keys is None:
+            keys = np.concatenate([np.rint(self.N * 1e9), np.rint(self.D / self.merge)[:, None]], axis=1)
+            self._plane_keys = ([tuple(r) for r in keys.astype(np.int64).tolist()], self.Nt,
+                                self.D.tolist())
+        return self._plane_keys
 
     def leaf_setup(self, facetons):
         """A kernel Setup for a subset, with the tree's region and tolerances."""
@@ -784,14 +795,11 @@ class _Pieces:
         self.line_group: Dict[int, List[int]] = {}
         # the cutting plane of each intersection, as a key: coplanar partner facetons (the
         # ceilings of a row of rooms) cut along one line and make one vertex per edge
-        q = ctx.merge
         if cuts:
-            oo = np.asarray(other_owner, dtype=np.int64)
-            Nn, Dn = ctx.N[oo], ctx.D[oo]
-            keys = np.concatenate([np.rint(Nn * 1e9), np.rint(Dn / q)[:, None]], axis=1)
-            self.pk = [tuple(r) for r in keys.astype(np.int64).tolist()]
-            self.cn = [tuple(r) for r in Nn.tolist()]   # cutting plane n . x = d per cut
-            self.cd = Dn.tolist()
+            pkey, Nt, Dl = ctx.plane_keys()
+            self.pk = [pkey[o] for o in other_owner]
+            self.cn = [Nt[o] for o in other_owner]   # cutting plane n . x = d per cut
+            self.cd = [Dl[o] for o in other_owner]
             self.slo, self.shi = cuts.slo, cuts.shi  # box of S, grown by merge
         else:
             self.pk = []

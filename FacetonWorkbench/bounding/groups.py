@@ -1846,7 +1846,10 @@ def _t_junctions(ctx, verts, faces, srcs, lines):
     # the vertices on each line (within tol) and their positions along it, for all lines
     # in a few batches (the same arithmetic as line by line)
     on_lines = []
-    step = max(1, 200000 // max(1, len(verts)))
+    # batches of some 20,000 (line, vertex) pairs: arrays of a few hundred kB, which the
+    # allocator reuses (batches ten times larger were mapped afresh each time, twice as
+    # slow); each line's arithmetic is the same whatever the batch
+    step = max(1, 20000 // max(1, len(verts)))
     for c in range(0, len(keep), step):
         sel = keep[c:c + step]
         Xs, Us = X0[sel], U[sel]

@@ -155,14 +155,20 @@ def test_a_failing_source_never_kills_the_consumer():
     assert not src.running and not stream._thread.is_alive()
 
 
-def test_stop_never_hangs_on_a_blocked_callback(tmp_path):
-    src = open_source(f"replay:{line_session(tmp_path, n=5, dt=0.001)}")
+def blocking_callback():
+    """A callback that blocks (at most 10 s) until released: (callback, entered, release)."""
     entered, release = threading.Event(), threading.Event()
 
     def blocked(pose):
         entered.set()
         release.wait(10)
 
+    return blocked, entered, release
+
+
+def test_stop_never_hangs_on_a_blocked_callback(tmp_path):
+    src = open_source(f"replay:{line_session(tmp_path, n=5, dt=0.001)}")
+    blocked, entered, release = blocking_callback()
     stream = PoseStream(src, blocked, rate_hz=1000).start()
     assert entered.wait(5)
     assert stream.stop(timeout=0.2) is False    # returns, and says the callback is still busy
@@ -311,12 +317,7 @@ def test_each_event_carries_the_pose_it_followed(tmp_path):
 
 def test_drained_waits_for_the_hand_over(tmp_path):
     src = open_source(f"replay:{line_session(tmp_path, n=5, dt=0.01)}")
-    entered, release = threading.Event(), threading.Event()
-
-    def blocked(pose):
-        entered.set()
-        release.wait(10)
-
+    blocked, entered, release = blocking_callback()
     stream = PoseStream(src, blocked, rate_hz=1000)
     assert not stream.drained()                   # not started
     stream.start()

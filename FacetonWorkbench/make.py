@@ -17,7 +17,8 @@ from typing import Iterable, Optional
 
 import FreeCAD
 
-from .objects.common import global_placement, is_faceton, is_group, is_model, parent_of
+from .objects.common import (adopt, global_placement, is_faceton, is_group, is_model,
+                             parent_of)
 from .objects.faceton import Faceton, placement_for
 from .objects.group import FacetonGroup, FacetonModel
 
@@ -91,22 +92,6 @@ def _default_parent(doc, parent):
     return found[0] if len(found) == 1 else None
 
 
-def _adopt(parent, obj):
-    """Put ``obj`` into ``parent`` keeping its placement in document coordinates."""
-    glob = global_placement(obj)
-    old = parent_of(obj)
-    if old is not None:
-        old.removeObject(obj)
-    for o in obj.InList:  # other GeoFeatureGroups (App::Part ...) must let go too
-        if o.hasExtension("App::GeoFeatureGroupExtension") and obj in getattr(o, "Group", []):
-            o.removeObject(obj)
-    if parent is not None:
-        parent.addObject(obj)
-        obj.Placement = global_placement(parent).inverse().multiply(glob)
-    else:
-        obj.Placement = glob
-
-
 def _subtree_facetons(items):
     out = []
     for m in items:
@@ -142,7 +127,7 @@ def make_faceton(point, normal, parent=None, name: str = "Faceton", label: Optio
         if radius is not None:
             obj.Radius = radius
         obj.Placement = placement
-        _adopt(parent, obj)
+        adopt(parent, obj)
     _attach_view(obj)
     return obj
 
@@ -178,13 +163,13 @@ def make_group(members: Iterable, kernel=None, parent=None, name: str = "Group",
         FacetonGroup(obj)
         if label:
             obj.Label = label
-        _adopt(parent, obj)
+        adopt(parent, obj)
         if kernel is not None:
             pose = global_placement(kernel)
             obj.Placement = (global_placement(parent).inverse().multiply(pose)
                              if parent is not None else pose)
         for m in members:
-            _adopt(obj, m)
+            adopt(obj, m)
         obj.Kernel = kernel
     _attach_view(obj)
     return obj
@@ -266,7 +251,7 @@ def make_preset(kind: str, point, normal, parent=None, scale=None, radius=None, 
         if label:
             obj.Label = label
         obj.Placement = pose
-        _adopt(parent, obj)
+        adopt(parent, obj)
         _set_preset_parameters(obj, kwargs)
         _sync_preset_members(obj)
     _attach_view(obj)

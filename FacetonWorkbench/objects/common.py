@@ -81,18 +81,29 @@ def global_placement(obj) -> "FreeCAD.Placement":
     return pl
 
 
+def adopt(parent, obj):
+    """Put ``obj`` into ``parent`` (None: the document top level) keeping its placement in
+    document coordinates."""
+    glob = global_placement(obj)
+    old = parent_of(obj)
+    if old is not None:
+        old.removeObject(obj)
+    for o in obj.InList:  # other GeoFeatureGroups (App::Part ...) must let go too
+        if o.hasExtension("App::GeoFeatureGroupExtension") and obj in getattr(o, "Group", []):
+            o.removeObject(obj)
+    if parent is not None:
+        parent.addObject(obj)
+        obj.Placement = global_placement(parent).inverse().multiply(glob)
+    else:
+        obj.Placement = glob
+
+
 def release_members(grp) -> list:
     """Move ``grp``'s members up to its parent (the document top level when it has none),
     each keeping where it is in the document. Returns the members moved."""
     parent = parent_of(grp)
     members = list(grp.Group)
     for m in members:
-        glob = global_placement(m)
-        grp.removeObject(m)
-        if parent is not None:
-            parent.addObject(m)
-            m.Placement = global_placement(parent).inverse().multiply(glob)
-        else:
-            m.Placement = glob
+        adopt(parent, m)
     return members
 

@@ -184,6 +184,15 @@ def _pty():
     return m, s
 
 
+def _feed_pty(m, n, gap, sent):
+    """Write n pose lines to the pty master ``m``, ``gap`` s apart, noting each send time."""
+    for i in range(n):
+        line = f"POSE {i} 0 0 1 0 0 0\n".encode()
+        sent[i] = time.perf_counter()
+        os.write(m, line)
+        time.sleep(gap)
+
+
 def serial_stream_latency(n, gap, rate_hz):
     m, s = _pty()
     path = os.ttyname(s)
@@ -200,11 +209,7 @@ def serial_stream_latency(n, gap, rate_hz):
     src.wait_connected(5)
     os.write(m, b"\n")
     time.sleep(0.05)
-    for i in range(n):
-        line = f"POSE {i} 0 0 1 0 0 0\n".encode()
-        sent[i] = time.perf_counter()
-        os.write(m, line)
-        time.sleep(gap)
+    _feed_pty(m, n, gap, sent)
     time.sleep(0.1)
     stream.stop()
     os.close(m)
@@ -234,11 +239,7 @@ def serial_bare_latency(n, gap):
 
     th = threading.Thread(target=loop, daemon=True)
     th.start()
-    for i in range(n):
-        line = f"POSE {i} 0 0 1 0 0 0\n".encode()
-        sent[i] = time.perf_counter()
-        os.write(m, line)
-        time.sleep(gap)
+    _feed_pty(m, n, gap, sent)
     time.sleep(0.1)
     stop.set()
     th.join(2)

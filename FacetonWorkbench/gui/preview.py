@@ -15,7 +15,7 @@ import time
 import numpy as np
 from pivy import coin
 
-from .viewproviders import BOX_FACE, OPEN_EDGE
+from .viewproviders import BOX_FACE, OPEN_EDGE, line_style
 
 PREVIEW_FACE = (0.80, 0.86, 0.95)
 PREVIEW_EDGE = (0.15, 0.25, 0.45)
@@ -54,17 +54,10 @@ class MeshPreview:
         for n in (bmat, off, self.box_faces):
             self.box_sep.addChild(n)
         lines = coin.SoSeparator()
-        lcol = coin.SoBaseColor()
-        lcol.rgb = PREVIEW_EDGE
-        lstyle = coin.SoDrawStyle()
-        lstyle.lineWidth = 1
         self.edges = coin.SoIndexedLineSet()
-        ocol = coin.SoBaseColor()
-        ocol.rgb = OPEN_EDGE
-        ostyle = coin.SoDrawStyle()
-        ostyle.lineWidth = 5
         self.open_edges = coin.SoIndexedLineSet()
-        for n in (lcol, lstyle, self.edges, ocol, ostyle, self.open_edges):
+        for n in (*line_style(PREVIEW_EDGE, 1), self.edges,
+                  *line_style(OPEN_EDGE, 5), self.open_edges):
             lines.addChild(n)
         for n in (hints, self.coords, mat, self.faces, self.box_sep, lines):
             self.root.addChild(n)

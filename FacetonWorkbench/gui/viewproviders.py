@@ -34,6 +34,15 @@ BOX_FACE = (1.0, 0.55, 0.05)
 
 
 
+def line_style(rgb, width):
+    """Colour and draw style nodes for lines ``width`` pixels wide, in that order."""
+    colour = coin.SoBaseColor()
+    colour.rgb = rgb
+    style = coin.SoDrawStyle()
+    style.lineWidth = width
+    return colour, style
+
+
 def attach(obj):
     """Give ``obj`` the view provider of its role (idempotent); returns the proxy or None."""
     vobj = getattr(obj, "ViewObject", None)
@@ -127,13 +136,9 @@ class ViewProviderFaceton(_Base):
         self.arrow = coin.SoLineSet()
         self.ring_switch = coin.SoSwitch()
         ring_sep = coin.SoSeparator()
-        ring_col = coin.SoBaseColor()
-        ring_col.rgb = KERNEL_RING
-        ring_style = coin.SoDrawStyle()
-        ring_style.lineWidth = 5
         self.ring_coords = coin.SoCoordinate3()
         self.ring = coin.SoLineSet()
-        for n in (ring_col, ring_style, self.ring_coords, self.ring):
+        for n in (*line_style(KERNEL_RING, 5), self.ring_coords, self.ring):
             ring_sep.addChild(n)
         self.ring_switch.addChild(ring_sep)
         for n in (coin.SoResetTransform(), self.placement, hints, self.lift, self.material,
@@ -253,13 +258,9 @@ class ViewProviderFacetonGroup(_Base):
         self.overlay.setName("FacetonDiagnostics")
         # open edges: thick red lines drawn over the shell
         edges = coin.SoSeparator()
-        ecol = coin.SoBaseColor()
-        ecol.rgb = OPEN_EDGE
-        estyle = coin.SoDrawStyle()
-        estyle.lineWidth = 5
         self.edge_coords = coin.SoCoordinate3()
         self.edge_lines = coin.SoIndexedLineSet()
-        for n in (ecol, estyle, self.edge_coords, self.edge_lines):
+        for n in (*line_style(OPEN_EDGE, 5), self.edge_coords, self.edge_lines):
             edges.addChild(n)
         # faces reaching the scene box: translucent orange, pulled slightly towards the viewer
         boxes = coin.SoSeparator()

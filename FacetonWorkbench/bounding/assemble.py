@@ -246,43 +246,61 @@ def _t_candidates(setup, verts, faces, flabels, owners_idx):
 
 
 def _insert_t_vertices(setup, verts, faces, flabels, owners_idx):
+    """Put every T-candidate (:func:`_t_candidates`) into the edge of its face that it lies
+    inside of: within ``merge`` of the edge's line, more than ``merge`` from both ends; a
+    vertex near two edges (at a corner) goes into the nearest. Vectorised over all
+    (candidate, edge) pairs at once; only the faces that gain a vertex are rebuilt."""
     if not faces:
         return
     cf, cv = _t_candidates(setup, verts, faces, flabels, owners_idx)
     if len(cf) == 0:
         return
     tol = setup.merge
-    bounds = np.flatnonzero(np.r_[True, cf[1:] != cf[:-1], True])
-    for g in range(len(bounds) - 1):
-        fi = int(cf[bounds[g]])
-        cand = cv[bounds[g]:bounds[g + 1]]
-        f = faces[fi]
-        C = verts[cand]
-        m = len(f)
-        A = verts[f]
-        B = verts[f[1:] + f[:1]]
-        E = B - A
-        L2 = np.einsum("ij,ij->i", E, E)
-        # parameter of each candidate on each edge, and its distance from the edge line
-        t = np.einsum("kij,ij->ki", C[:, None, :] - A[None, :, :], E) / L2[None, :]
-        foot = A[None, :, :] + t[:, :, None] * E[None, :, :]
-        dist = np.linalg.norm(C[:, None, :] - foot, axis=2)
-        edge_len = np.sqrt(L2)[None, :]
-        hit = (dist <= tol) & (t * edge_len > tol) & ((1.0 - t) * edge_len > tol)
-        if not hit.any():
-            continue
-        # a vertex goes into one edge only: the nearest (it can be near two edges at a corner)
-        best = np.argmin(np.where(hit, dist, np.inf), axis=1)
-        hit &= np.arange(m)[None, :] == best[:, None]
+    nf = len(faces)
+    sizes = np.fromiter((len(f) for f in faces), dtype=np.int64, count=nf)
+    starts = np.cumsum(sizes) - sizes
+    fv = np.fromiter(chain.from_iterable(faces), dtype=np.int64, count=int(sizes.sum()))
+    nxt = np.arange(1, len(fv) + 1)
+    nxt[starts + sizes - 1] = starts
+    # every (candidate, edge of its face) pair; edges by their global slot in fv
+    m = sizes[cf]
+    cand = np.repeat(np.arange(len(cf)), m)
+    slot = np.arange(int(m.sum())) - np.repeat(np.cumsum(m) - m, m) + np.repeat(starts[cf], m)
+    A = verts[fv[slot]]
+    E = verts[fv[nxt[slot]]] - A
+    L2 = np.einsum("ij,ij->i", E, E)
+    C = verts[cv[cand]]
+    t = np.einsum("ij,ij->i", C - A, E) / L2
+    dist = np.linalg.norm(C - (A + t[:, None] * E), axis=1)
+    edge_len = np.sqrt(L2)
+    hit = (dist <= tol) & (t * edge_len > tol) & ((1.0 - t) * edge_len > tol)
+    if not hit.any():
+        return
+    h = np.flatnonzero(hit)
+    # a vertex goes into one edge only: the nearest, the first on ties (pairs are in edge order)
+    o = np.lexsort((h, dist[h], cand[h]))
+    h = h[o]
+    h = h[np.r_[True, cand[h][1:] != cand[h][:-1]]]
+    # per edge, its new vertices in order along it (ties: candidate order)
+    h = h[np.lexsort((cand[h], t[h], slot[h]))]
+    hs, hv = slot[h].tolist(), cv[cand[h]].tolist()
+    hf = cf[cand[h]].tolist()
+    k = 0
+    while k < len(h):
+        fi = hf[k]
+        f, labs = faces[fi], flabels[fi]
+        s0 = int(starts[fi])
+        add = {}
+        while k < len(h) and hf[k] == fi:
+            add.setdefault(hs[k] - s0, []).append(hv[k])
+            k += 1
         new_ids, new_labs = [], []
-        for k in range(m):
-            new_ids.append(f[k])
-            new_labs.append(flabels[fi][k])
-            rows = np.nonzero(hit[:, k])[0]
-            if len(rows):
-                for r in rows[np.argsort(t[rows, k])]:
-                    new_ids.append(int(cand[r]))
-                    new_labs.append(flabels[fi][k])
+        for e in range(len(f)):
+            new_ids.append(f[e])
+            new_labs.append(labs[e])
+            for v in add.get(e, ()):
+                new_ids.append(v)
+                new_labs.append(labs[e])
         faces[fi] = new_ids
         flabels[fi] = new_labs
 

@@ -67,12 +67,22 @@ def clip(poly, labels, s, new_label, eps, merge):
     The polygons the kernel keeps have no two consecutive vertices closer than ``merge``,
     so only the places where the clip made new neighbours (around a crossing point, or
     across dropped vertices) are checked; :func:`dedupe` runs only when one of them is
-    too close. That keeps a clip of a long polygon (a tower's roof) at one pass.
+    too close. That keeps a clip of a long polygon (a tower's roof) at one pass, and a
+    long polygon losing one run of vertices is clipped by slicing (:func:`_clip_run`).
     """
+    if len(poly) >= LONG:
+        res = _clip_run(poly, labels, s, new_label, eps, merge)
+        if res is not None:
+            return res
+    return _clip_loop(poly, labels, s, new_label, eps, merge)
+
+
+def _clip_loop(poly, labels, s, new_label, eps, merge):
+    """:func:`clip`, vertex by vertex (every case)."""
+    m = len(poly)
     out = []
     lab = []
     new = []  # k: out[k] and its successor became neighbours here
-    m = len(poly)
     for k in range(m):
         a = poly[k]
         sa = s[k]
@@ -103,6 +113,61 @@ def clip(poly, labels, s, new_label, eps, merge):
         dx = a[0] - b[0]
         dy = a[1] - b[1]
         dz = a[2] - b[2]
+        if dx * dx + dy * dy + dz * dz <= m2:
+            return dedupe(out, lab, merge)
+    return out, lab
+
+
+#: polygons with at least this many vertices are clipped by slicing (below)
+LONG = 12
+
+
+def _crossing(a, b, sa, sb):
+    w = sa / (sa - sb)
+    return (a[0] + (b[0] - a[0]) * w, a[1] + (b[1] - a[1]) * w, a[2] + (b[2] - a[2]) * w)
+
+
+def _clip_run(poly, labels, s, new_label, eps, merge):
+    """:func:`clip` of a long polygon in the common case, by slicing: the vertices to drop
+    (``s < -eps``) are one cyclic run whose two neighbours are beyond ``eps`` on the kept
+    side. Gives exactly the vertices, labels and order of the vertex loop; None when the
+    case is not that one (the loop decides)."""
+    m = len(poly)
+    neg = [k for k in range(m) if s[k] < -eps]
+    cnt = len(neg)
+    if not cnt or cnt == m:
+        return None
+    if neg[-1] - neg[0] == cnt - 1:  # one run a..b inside the list
+        a, b = neg[0], neg[-1]
+        wrap = False
+    else:  # the run wraps round the end: b + 1 .. a - 1 is kept
+        k = 0
+        while neg[k + 1] == neg[k] + 1:
+            k += 1
+        b, a = neg[k], neg[k + 1]
+        if m - a + b + 1 != cnt:
+            return None  # not one run
+        wrap = True
+    before, after = (a - 1) % m, (b + 1) % m
+    if not (s[before] > eps and s[after] > eps):
+        return None
+    x1 = _crossing(poly[before], poly[a], s[before], s[a])
+    x2 = _crossing(poly[b], poly[after], s[b], s[after])
+    if wrap or a == 0:
+        stop = a if wrap else m
+        out = [x2] + poly[b + 1:stop] + [x1]
+        lab = [labels[b]] + labels[b + 1:stop] + [new_label]
+    elif b == m - 1:
+        out = poly[:a] + [x1, x2]
+        lab = labels[:a] + [new_label, labels[b]]
+    else:
+        out = poly[:a] + [x1, x2] + poly[b + 1:]
+        lab = labels[:a] + [new_label, labels[b]] + labels[b + 1:]
+    m2 = merge * merge
+    for p, q in ((poly[before], x1), (x1, x2), (x2, poly[after])):
+        dx = p[0] - q[0]
+        dy = p[1] - q[1]
+        dz = p[2] - q[2]
         if dx * dx + dy * dy + dz * dz <= m2:
             return dedupe(out, lab, merge)
     return out, lab

@@ -754,7 +754,10 @@ def _banded(state: State, stats):
         hi_q = int(math.ceil(width / q))
         big = np.nonzero(live & (state.r > 0.5 * lo_q * q - s.merge))[0]
         if len(big):
-            qi, qj = neighbours(s.P, hi_q * q + q, big)
+            # no pair reaches beyond r_i + r_j + merge: search no farther (with a quantum
+            # of slack for rounding), however wide the band
+            reach = float(state.r[big].max()) + rmax + s.merge + q
+            qi, qj = neighbours(s.P, min(hi_q * q + q, reach), big)
             isbig = np.zeros(s.n, bool)
             isbig[big] = True
             keep = live[qj] & (~isbig[qj] | (qi < qj))

@@ -617,6 +617,9 @@ def _screen(state: State, ii: np.ndarray, jj: np.ndarray, dist: np.ndarray) -> n
     same_side = np.einsum("ij,ij->i", Na, Nb) > 0
     coplanar = np.abs(s.D[a] - np.where(same_side, s.D[b], -s.D[b])) <= s.eps
     res = close & parallel & coplanar
+    if res.any():
+        c = np.nonzero(res)[0]
+        res[c] = _bisector_crossed(state, a[c], b[c])
     if exact.any():
         e = np.nonzero(exact)[0]
         ue = u[e] / ln[e, None]
@@ -626,6 +629,37 @@ def _screen(state: State, ii: np.ndarray, jj: np.ndarray, dist: np.ndarray) -> n
         res[e] = (np.minimum(hi[:K], hi[K:]) - np.maximum(lo[:K], lo[K:])) > s.merge
     ok[idx] = res
     return ok
+
+
+def _bisector_crossed(state: State, a, b):
+    """For coplanar pairs: False where :meth:`State._coplanar` certainly returns False
+    without cutting (coincident points, or neither polygon crossing the perpendicular
+    bisector of the points), True where it has to decide. The same arithmetic as there,
+    operation by operation on arrays (so the same bits): most coplanar candidates of a big
+    scene (the floors of a row of rooms) stop here instead of going one by one."""
+    s = state.s
+    P_, N_ = s.P, s.N
+    ni = [N_[a, k] for k in range(3)]
+    pi = [P_[a, k] for k in range(3)]
+    pj = [P_[b, k] for k in range(3)]
+    w = [pj[k] - pi[k] for k in range(3)]
+    kk = w[0] * ni[0] + w[1] * ni[1] + w[2] * ni[2]
+    w = [w[k] - kk * ni[k] for k in range(3)]
+    ln = np.sqrt(w[0] * w[0] + w[1] * w[1] + w[2] * w[2])
+    apart = ln > s.merge
+    with np.errstate(divide="ignore", invalid="ignore"):
+        w = [w[k] / ln for k in range(3)]
+    mid = 0.5 * ((pi[0] + pj[0]) * w[0] + (pi[1] + pj[1]) * w[1] + (pi[2] + pj[2]) * w[2])
+    crossed = np.zeros(len(a), dtype=bool)
+    for rows, sign in ((a, -1.0), (b, 1.0)):
+        cnt = state.cnt[rows]
+        cap = max(int(cnt.max()), 1)
+        V = state.V[rows, :cap]
+        t = sign * (V[:, :, 0] * w[0][:, None] + V[:, :, 1] * w[1][:, None]
+                    + V[:, :, 2] * w[2][:, None] - mid[:, None])
+        t = np.where(np.arange(cap)[None, :] < cnt[:, None], t, np.inf)
+        crossed |= t.min(axis=1) < -s.eps
+    return apart & crossed
 
 
 def _chords(state: State, rows, n, d, u):

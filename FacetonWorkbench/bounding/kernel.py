@@ -65,7 +65,7 @@ from . import polygon as P
 from .assemble import assemble, assemble_arrays
 from .faceton import Faceton
 from .mesh import Mesh
-from .spatial import neighbours
+from .spatial import neighbours, pairs_within
 
 #: below this many facetons all pairs are generated at once (cheaper than bands)
 ALL_PAIRS_MAX = 160
@@ -791,11 +791,15 @@ def _banded(state: State, stats):
             # no pair reaches beyond r_i + r_j + merge: search no farther (with a quantum
             # of slack for rounding), however wide the band
             reach = float(state.r[big].max()) + rmax + s.merge + q
-            qi, qj = neighbours(s.P, min(hi_q * q + q, reach), big)
-            isbig = np.zeros(s.n, bool)
-            isbig[big] = True
-            keep = live[qj] & (~isbig[qj] | (qi < qj))
-            qi, qj = qi[keep], qj[keep]
+            radius = min(hi_q * q + q, reach)
+            if len(big) == s.n:  # every faceton queried (the first band): each pair once
+                qi, qj = pairs_within(s.P, radius)
+            else:
+                qi, qj = neighbours(s.P, radius, big)
+                isbig = np.zeros(s.n, bool)
+                isbig[big] = True
+                keep = live[qj] & (~isbig[qj] | (qi < qj))
+                qi, qj = qi[keep], qj[keep]
             diff = s.P[qi] - s.P[qj]
             dist = np.sqrt(np.einsum("ij,ij->i", diff, diff))
             dq = np.rint(dist / q).astype(np.int64)

@@ -15,6 +15,11 @@ _OFFSETS = np.array([(i, j, k) for i in (-1, 0, 1) for j in (-1, 0, 1) for k in 
                     dtype=np.int64)
 
 
+#: the 13 neighbour cells "after" a cell (lexicographically): with the cell itself they
+#: meet every pair of neighbouring cells once
+_HALF = _OFFSETS[[tuple(o) > (0, 0, 0) for o in _OFFSETS.tolist()]]
+
+
 def _cells(points: np.ndarray, size: float, origin: np.ndarray) -> np.ndarray:
     return np.floor((points - origin) / size).astype(np.int64)
 
@@ -63,6 +68,37 @@ def neighbours(points: np.ndarray, radius: float, query: np.ndarray | None = Non
         return np.zeros(0, np.int64), np.zeros(0, np.int64)
     qi = q[owner // len(_OFFSETS)]
     qj = order[pos]
+    diff = points[qi] - points[qj]
+    keep = (np.einsum("ij,ij->i", diff, diff) <= radius * radius) & (qi != qj)
+    return qi[keep], qj[keep]
+
+
+def pairs_within(points: np.ndarray, radius: float):
+    """All unordered pairs (a, b), a != b, with |points[a] - points[b]| <= radius, as two
+    int64 arrays (in no particular orientation; a pair may appear twice when two cells'
+    hashes collide, so callers de-duplicate). Half the work of :func:`neighbours` for
+    all points: each pair of neighbouring cells is visited once."""
+    n = len(points)
+    if n < 2:
+        return np.zeros(0, np.int64), np.zeros(0, np.int64)
+    origin = points.min(axis=0)
+    cells = _cells(points, radius, origin)
+    keys = _keys(cells)
+    order = np.argsort(keys, kind="stable")
+    skeys = keys[order]
+    # pairs inside one cell (one run of equal keys): each point with those after it
+    run_end = np.searchsorted(skeys, skeys, "right")
+    own, pos = _expand(np.arange(1, n + 1), run_end)
+    first = [order[own]]
+    second = [order[pos]]
+    # pairs with the 13 cells after each point's cell
+    k = _keys((cells[order][:, None, :] + _HALF[None, :, :]).reshape(-1, 3))
+    lo = np.searchsorted(skeys, k, "left")
+    hi = np.searchsorted(skeys, k, "right")
+    own, pos = _expand(lo, hi)
+    first.append(order[own // len(_HALF)])
+    second.append(order[pos])
+    qi, qj = np.concatenate(first), np.concatenate(second)
     diff = points[qi] - points[qj]
     keep = (np.einsum("ij,ij->i", diff, diff) <= radius * radius) & (qi != qj)
     return qi[keep], qj[keep]

@@ -3,10 +3,14 @@
 
 (a) convex tangent-plane polytopes, N = 10 ... 1000: the kernel against scipy's Qhull
     (HalfspaceIntersection + ConvexHull, the convex special case done in C), and against
-    a naive port of section 5.1 (every pair in order, exact test and cut in Python);
+    a naive port of section 5.1 (every pair in order, exact test and cut in Python, and
+    the same mesh assembly);
 (b) a generated block of rooms (walls, floors, roofs), same N, against the naive port;
 (c) a city block of 10,000 facetons in a child process: time and peak memory;
 (d) where the time goes: each stage of ``bound`` timed alone, and the loop's cost per cut.
+
+"same mesh": the naive port's mesh equals the kernel's (yes: bit for bit; yes~: the same
+faces and owners, vertices within 1e-7 of the scene size, from the vectorised clipping).
 
 Run: /usr/bin/python3 bench/bench_kernel.py [--quick]
 """
@@ -39,13 +43,14 @@ def best_of(fn, repeat):
 
 
 def naive(facetons):
-    """Section 5.1 ported directly: sort all pairs, test and cut each one in order."""
+    """Section 5.1 ported directly: sort all pairs, test and cut each one in order, then
+    the same mesh assembly as the kernel's (so that the ratio compares the pair loops)."""
     setup = kernel.Setup(kernel.validate(facetons), 0.0, None)
     state = kernel.State(setup, *kernel.initial_polygons(setup))
     ii, jj, _ = kernel._all_pairs(setup)
     for i, j in zip(ii.tolist(), jj.tolist()):
         state.process(i, j)
-    return state
+    return assemble_arrays(setup, state.V, state.cnt, state.L)
 
 
 def stages(facetons, repeat=20):
@@ -107,21 +112,34 @@ def city_child():
           f"{closed} {len(mesh.shells)} {st['cuts']} {st['screened']}")
 
 
+def same(a, b):
+    """The naive port's mesh against the kernel's: the same faces and owners, vertices
+    within the merge tolerance (bit for bit below the vectorised sizes)."""
+    if list(a.faces) != list(b.faces) or list(a.owners) != list(b.owners):
+        return "NO"
+    if a.vertices.tobytes() == b.vertices.tobytes():
+        return "yes"
+    span = float(np.linalg.norm(b.vertices.max(axis=0) - b.vertices.min(axis=0)))
+    return "yes~" if np.abs(a.vertices - b.vertices).max() <= 1e-7 * span else "NO"
+
+
 def main():
     quick = "--quick" in sys.argv
     sizes = [10, 30, 100, 300] if quick else [10, 30, 100, 300, 1000]
     bound(tangent_polytope(20)[0])  # warm up imports and caches
     print("(a) convex tangent-plane polytopes")
-    print(f"{'N':>6} {'kernel ms':>10} {'qhull ms':>9} {'kernel/qhull':>12} {'naive ms':>9} {'naive/kernel':>12}")
+    print(f"{'N':>6} {'kernel ms':>10} {'qhull ms':>9} {'kernel/qhull':>12} {'naive ms':>9} {'naive/kernel':>12}"
+          f" {'same mesh':>9}")
     for n in sizes:
         fs, centre = tangent_polytope(n, seed=1)
         rep = 20 if n <= 100 else 5
         tk = best_of(lambda: bound(fs), rep)
         tq = best_of(lambda: qhull(fs, centre), rep)
         tn = best_of(lambda: naive(fs), 1 if n >= 300 else 3) if n <= 1000 else float("nan")
-        print(f"{n:>6} {tk * 1e3:>10.2f} {tq * 1e3:>9.2f} {tk / tq:>11.1f}x {tn * 1e3:>9.1f} {tn / tk:>11.1f}x")
+        print(f"{n:>6} {tk * 1e3:>10.2f} {tq * 1e3:>9.2f} {tk / tq:>11.1f}x {tn * 1e3:>9.1f} {tn / tk:>11.1f}x"
+              f" {same(naive(fs), bound(fs)):>9}")
     print("(b) block of rooms (walls, floors, roofs; 6 facetons a room)")
-    print(f"{'N':>6} {'kernel ms':>10} {'naive ms':>9} {'naive/kernel':>12} {'closed shells':>14}")
+    print(f"{'N':>6} {'kernel ms':>10} {'naive ms':>9} {'naive/kernel':>12} {'closed shells':>14} {'same mesh':>9}")
     for n in sizes:
         fs = rooms(n)
         rep = 20 if n <= 100 else 5
@@ -129,7 +147,8 @@ def main():
         tn = best_of(lambda: naive(fs), 1 if n >= 300 else 3)
         mesh = bound(fs)
         closed = sum(1 for s in mesh.shells if s.closed)
-        print(f"{len(fs):>6} {tk * 1e3:>10.2f} {tn * 1e3:>9.1f} {tn / tk:>11.1f}x {closed:>7}/{len(mesh.shells)}")
+        print(f"{len(fs):>6} {tk * 1e3:>10.2f} {tn * 1e3:>9.1f} {tn / tk:>11.1f}x {closed:>7}/{len(mesh.shells)}"
+              f" {same(naive(fs), mesh):>9}")
     if not quick:
         print("(c) city block, separate process")
         out = subprocess.run([sys.executable, __file__, "--city-child"], capture_output=True,

@@ -42,9 +42,54 @@ G5. **Pair of meshes: segmentation.** Every face of one unit is intersected with
     ordinary edge (a vertex is put at every end of ``S`` on the cut edges, so an edge lies
     within one ``S`` or outside all). Cuts of one face by one plane (several faces of the
     partner faceton, or coplanar facetons such as the ceilings of a row of rooms) make one
-    line, and a barrier on it belongs to all of its intersections. Parallel (and coplanar)
-    faces of two units do not intersect: coplanar overlapping faces of two groups are both
-    kept (a documented limitation).
+    line, and a barrier on it belongs to all of its intersections. Parallel faces of two
+    units do not intersect; coplanar ones that overlap are in *contact* (G5a).
+G5a. **Coplanar contact.** Two faces of the two units on one plane (normals parallel, either
+    way; offsets within ``merge``) whose polygons overlap over more than a sliver (area
+    above ``merge`` times perimeter) are in contact. After the splitting of G5, a piece of
+    either face lying wholly (within ``merge``) inside the other face is a *contact piece*.
+    The overlap's boundary is cut where the partner's edge is a fold with a face crossing
+    the plane (a pillar's sides cut the wall along the pillar's back edges, the roof cuts
+    the pillar's back along the wall's top edge), so the overlap is made of contact pieces
+    on both sides. **Contact pieces are dropped from both units**, whatever the flood: the
+    coincident overlap is where the two units touch, and a surface there would be inside
+    the other. The contact wins over G6: a contact piece is dropped even when it holds a
+    faceton's point (a pillar placed over a wall's point takes that strip of the wall).
+    For the flood, contact pieces are ordinary pieces (they may be seeds: the pillar's
+    kernel point lies in its back face) but for the rules below, which give the result of
+    moving the two units off the plane by a vanishing distance, in the direction that
+    makes sense, before dropping the coincident faces:
+    (a) *Sides and roles.* Each unit lies on one side of the plane next to its face (the
+        faces sharing a vertex with it; a face with neighbours on both sides makes no
+        contact). Units on *one side* (a pillar against a wall: both lie in the room):
+        the *inner* unit is taken as moved into the *outer* one; the outer one is the unit
+        whose mesh is closed when only one is (a room; a preset alone is open), else the
+        one with the larger bounding box (ties: the unit of lower rank). Units on
+        *opposite sides* (two rooms sharing a wall) are taken as moved apart.
+    (b) On the outer unit, and on both units on opposite sides, an edge between a contact
+        piece and another piece of its faceton is no barrier: moved off, the partner's
+        faces that cut the face along the contact's boundary no longer reach it.
+    (c) On the outer unit, for units on one side: a fold between a contact piece and a
+        piece of another faceton h, lying within an intersection S of h's face with a
+        partner face coplanar with the contact piece (the roof, cut by the pillar's back
+        along the roof's edge with the wall), is a barrier of S, and the contact piece
+        touches S (G6 arrival): moved in, the partner's face cuts h just beside the fold,
+        and the outer unit reaches that cut through the contact piece. So the pillar's
+        back is closed at the roof (it no longer goes up through it), and the floor and
+        roof do not keep the pillar's footprint through the wall's contact strip.
+    The inner unit floods as before (on one side): from the pillar's back face, over the
+    folds, to its sides. A pair with a contact is flooded in full (no passive components).
+    Why: a feature flush against a wall, in a corner, or lying on a wall or ceiling gives
+    one closed shell, the wall notched and the feature without its back, wherever it
+    sits, in either tree order. Partial overlap: only the overlap goes, the rest of each
+    face is what G5-G8 give (a pillar with a top below the ceiling leaves the wall above
+    it; a pillar sticking out through the next wall keeps its inside part). Not covered:
+    planes more than ``eps`` but less than ``merge`` apart (one face is not cut along the
+    other's edges, its pieces straddle the overlap and only the other's pieces go); two
+    features touching each other on opposite sides and each trimmed by a third unit in
+    its own pair (two touching pillars in a room: the floor under their union is enclosed
+    by neither alone and stays); a feature wider than the room, whose G6 region is its
+    contact face (the room is left open there).
 G6. **Propagation.** Each unit floods its pieces from its *seeds*: the piece of each kernel
     faceton that holds the kernel's point (or is nearest to it). A unit whose mesh has
     connected components without a kernel seeds each of them with the faceton of that
@@ -57,6 +102,7 @@ G6. **Propagation.** Each unit floods its pieces from its *seeds*: the piece of 
     arrived at that intersection, the intersection is *closed* and the front stops;
     otherwise it is *open* and the flood goes on beyond it (instantly again, queuing new
     fronts). When the queue is empty, the pieces not reached are dropped.
+    Contact pieces are flooded but never kept (G5a).
     Consequence: two meshes crossing once (an X) where both kernels' regions reach the
     crossing give an L (both trimmed), as two plain facetons would; a crossing only one
     side reaches is passed through. Only the connected components of a unit that some
@@ -72,7 +118,8 @@ G8. **Contacts along existing edges.** Cuts through a face make barriers, and so
     lying within ``S``, since they are a cut through that faceton's surface. A fold between
     two different facetons lying on the other's face (a pillar's bottom on the floor) does
     not stop the flood; the edge still counts for arriving (G6), so a floor under a pillar
-    that stands on the ground closes around it.
+    that stands on the ground closes around it. (Next to a contact piece a fold may be a
+    barrier, G5a (c).)
 G9. **Assembly of a group's mesh.** The trimmed units are put together: vertices closer
     than ``merge`` fused, vertices lying on another face's edge along an intersection line
     inserted (T-junctions), coplanar pieces of one faceton that share an edge used by no
@@ -533,8 +580,9 @@ def bound_group(root: Group, ground: float = 0.0, margin: float | None = None,
     intersected, intersections, fronts closed and open (of the pieces flooded one by one),
     pieces decided as passive and pairs flooded again in full (``passive_pieces``,
     ``passive_retries``, see :func:`_flood`), seconds spent in leaves (plain kernel) and in
-    group work, and the group work by stage (``stage_find_cuts``, ``stage_split`` (pieces, ends and
-    breaks), ``stage_graph``, ``stage_flood`` (seeds and propagation), ``stage_rebuild``,
+    group work, coplanar contacts (``contacts``: face pairs in contact, G5a), and the group
+    work by stage (``stage_find_cuts``, ``stage_split`` (pieces, ends and breaks),
+    ``stage_graph``, ``stage_flood`` (seeds and propagation), ``stage_rebuild``,
     ``stage_assembly``; seconds).
     Raises ValueError for bad input, naming the group.
     """
@@ -717,6 +765,7 @@ def _find_cuts(ctx: _Context, A: _Unit, B: _Unit) -> List[_Cut]:
     u = np.cross(na, nb)
     ln = np.linalg.norm(u, axis=1)
     keep = ln >= 1e-12
+    contacts = _find_contacts(ctx, A, B, ia, ib, oa, ob, keep) if not keep.all() else []
     if not keep.any():
         return []
     ia, ib, oa, ob, na, nb, da, db, u, ln = (x[keep] for x in (ia, ib, oa, ob, na, nb, da, db, u, ln))
@@ -727,7 +776,7 @@ def _find_cuts(ctx: _Context, A: _Unit, B: _Unit) -> List[_Cut]:
     t1 = np.minimum(hi_a, hi_b)
     hit = np.nonzero((t1 - t0 > m) & (lo_a <= hi_a) & (lo_b <= hi_b))[0]
     if not len(hit):
-        return []
+        return []  # (a contact needs the cuts along its boundary: none, no contact)
     c = np.einsum("ij,ij->i", na[hit], nb[hit])
     det = ln[hit] ** 2  # = 1 - c^2, without the cancellation for nearly parallel planes
     x0 = (((da[hit] - db[hit] * c) / det)[:, None] * na[hit]
@@ -748,7 +797,73 @@ def _find_cuts(ctx: _Context, A: _Unit, B: _Unit) -> List[_Cut]:
     out.ut_arr, out.t0_arr, out.t1_arr = uh, th0, th1
     out.slo = (np.minimum(PA, PB) - m).tolist()
     out.shi = (np.maximum(PA, PB) + m).tolist()
+    out.contacts = contacts
     return out
+
+
+def _find_contacts(ctx: _Context, A: _Unit, B: _Unit, ia, ib, oa, ob, nonpar) -> list:
+    """The coplanar contacts of a pair (G5a): the pairs (face of A, face of B) among the
+    parallel face pairs ``~nonpar`` (boxes meeting) that lie on one plane (normals equal or
+    opposite, offsets within ``merge``) and overlap over an area (more than ``merge`` times
+    the overlap's perimeter, as :func:`_clean` measures slivers)."""
+    par = np.flatnonzero(~nonpar)
+    c = np.einsum("ij,ij->i", ctx.N[oa[par]], ctx.N[ob[par]])
+    off = np.abs(ctx.D[oa[par]] - np.sign(c) * ctx.D[ob[par]])
+    par = par[off <= ctx.merge]
+    out = []
+    for k in par.tolist():
+        fa, fb = int(ia[k]), int(ib[k])
+        n = ctx.Nt[int(oa[k])]
+        pa = [A.V[i] for i in A.faces[fa]]
+        pb = [B.V[i] for i in B.faces[fb]]
+        if _overlap(pa, pb, n, ctx.merge):
+            out.append((fa, fb))
+    return out
+
+
+def _overlap(pa, pb, n, merge) -> bool:
+    """True when the convex polygons ``pa`` and ``pb`` (on one plane with normal ``n``)
+    overlap over more than a sliver: ``pa`` clipped by ``pb``'s edges shrunk by ``merge``
+    keeps an area larger than ``merge`` times its perimeter."""
+    poly = list(pa)
+    for p, w in _inward(pb, n):
+        if len(poly) < 3:
+            return False
+        s = [w[0] * (x[0] - p[0]) + w[1] * (x[1] - p[1]) + w[2] * (x[2] - p[2]) - merge for x in poly]
+        out = []
+        for i in range(len(poly)):
+            j = i + 1 if i + 1 < len(poly) else 0
+            if s[i] >= 0:
+                out.append(poly[i])
+            if (s[i] >= 0) != (s[j] >= 0):
+                t = s[i] / (s[i] - s[j])
+                a, b = poly[i], poly[j]
+                out.append((a[0] + (b[0] - a[0]) * t, a[1] + (b[1] - a[1]) * t, a[2] + (b[2] - a[2]) * t))
+        poly = out
+    if len(poly) < 3:
+        return False
+    x = _cross_sum(poly)
+    per = sum(_norm(_sub(b, a)) for a, b in zip(poly, poly[1:] + poly[:1]))
+    return abs(0.5 * _dot(x, n)) > merge * per
+
+
+def _cross_sum(P):
+    x0 = x1 = x2 = 0.0
+    for (a0, a1, a2), (b0, b1, b2) in zip(P, P[1:] + P[:1]):
+        x0 += a1 * b2 - a2 * b1
+        x1 += a2 * b0 - a0 * b2
+        x2 += a0 * b1 - a1 * b0
+    return (x0, x1, x2)
+
+
+def _inside(pts, inward, merge) -> bool:
+    """True when every point of ``pts`` lies in the convex polygon given by its edges'
+    inward normals (:func:`_inward`), within ``merge``."""
+    for p, w in inward:
+        for x in pts:
+            if w[0] * (x[0] - p[0]) + w[1] * (x[1] - p[1]) + w[2] * (x[2] - p[2]) < -merge:
+                return False
+    return True
 
 
 class _Cuts(list):
@@ -1142,6 +1257,7 @@ def _bound_pair(ctx: _Context, A: _Unit, B: _Unit, lines: list) -> bool:
         return False
     st["intersecting_pairs"] += 1
     st["intersections"] += len(cuts)
+    contacts = cuts.contacts
     sides = []
     for side, U in ((0, A), (1, B)):
         other = cuts.owners[1 - side]  # the partner faceton of each intersection
@@ -1149,15 +1265,22 @@ def _bound_pair(ctx: _Context, A: _Unit, B: _Unit, lines: list) -> bool:
         # keep every face (they are seeded, G6), so they are left out of the work
         comp = U.comp
         hit = {comp[c.fa if side == 0 else c.fb] for c in cuts}
+        hit.update(comp[fc[side]] for fc in contacts)
         subset = [fi for fi in range(len(U.faces)) if comp[fi] in hit]
         sides.append(_Pieces(ctx, U, cuts, side, other, [ctx.names[o] for o in other], subset))
     t2 = time.perf_counter()
     # the components of the side with more pieces that hold a kernel point of the other
     # unit are active; its others are decided without flooding them (_flood), or the pair
-    # is flooded in full
-    big = (0 if len(sides[0].pieces) >= len(sides[1].pieces) else 1) if PASSIVE else None
+    # is flooded in full (always, for a pair in contact)
+    big = (0 if len(sides[0].pieces) >= len(sides[1].pieces) else 1) if PASSIVE and not contacts else None
     graphs = [_Graph(ctx, pc, near if s == big else None)
               for s, pc, near in zip((0, 1), sides, (B.kp, A.kp))]
+    touching = _contact_pieces(ctx, (A, B), sides, contacts) if contacts else None
+    if touching is not None:
+        outer = _outer(ctx, A, B)
+        for u in (0, 1):
+            _contact_graph(ctx, sides[u], graphs[u], touching[u], sides[1 - u].U, u == outer)
+        st["contacts"] += len(contacts)
     t3 = time.perf_counter()
     seeds = [_seeds(ctx, U, pc, gr) for U, pc, gr in zip((A, B), sides, graphs)]
     if not _flood(ctx, [A, B], sides, graphs, cuts, seeds):
@@ -1171,8 +1294,10 @@ def _bound_pair(ctx: _Context, A: _Unit, B: _Unit, lines: list) -> bool:
         _flood(ctx, [A, B], sides, graphs, cuts)  # seeds again: all exact now
     t4 = time.perf_counter()
     changed = False
-    for U, pc, gr in zip((A, B), sides, graphs):
+    for u, (U, pc, gr) in enumerate(zip((A, B), sides, graphs)):
         keep = gr.reached
+        if touching is not None and touching[u]:
+            keep = [r and pi not in touching[u] for pi, r in enumerate(keep)]
         if all(keep) and len(pc.pieces) == len(pc.subset):
             continue
         changed = True
@@ -1185,6 +1310,155 @@ def _bound_pair(ctx: _Context, A: _Unit, B: _Unit, lines: list) -> bool:
     st["stage_flood"] += t4 - t3
     st["stage_rebuild"] += t5 - t4
     return changed
+
+
+def _contact_pieces(ctx: _Context, units, sides, contacts):
+    """Per side, the set of its *contact pieces* (G5a): the pieces of a face in contact that
+    lie wholly (within ``merge``) inside the coplanar face of the other unit. None when no
+    piece is one (the contact's boundary was not cut)."""
+    merge = ctx.merge
+    out = [dict(), dict()]
+    A = units[0]
+    mode = {}
+    for fa, fb in contacts:
+        o = A.owner[fa]
+        n, d = ctx.Nt[o], float(ctx.D[o])
+        sa, sb = _side(A, fa, n, d, merge), _side(units[1], fb, n, d, merge)
+        if sa and sb:
+            mode[(fa, fb)] = sa == sb
+    for u in (0, 1):
+        pc, other = sides[u], units[1 - u]
+        partners: Dict[int, list] = defaultdict(list)
+        for fc, same in mode.items():
+            partners[fc[u]].append((fc[1 - u], same))
+        for fi, fos in partners.items():
+            n = ctx.Nt[other.owner[fos[0][0]]]
+            inws = [(_inward([other.V[i] for i in other.faces[fo]], n), same) for fo, same in fos]
+            for pi in pc.face_pieces(fi):
+                pts = [pc.V[i] for i in pc.pieces[pi][0]]
+                for w, same in inws:
+                    if _inside(pts, w, merge):
+                        out[u][pi] = same
+                        break
+    return out if (out[0] or out[1]) else None
+
+
+def _side(U: _Unit, fi: int, n, d: float, merge: float) -> int:
+    """The side of the plane ``n . x = d`` (through face ``fi`` of unit U) on which the
+    unit's mesh lies next to the face: +1 or -1 when the faces sharing a vertex with it
+    lie on that side (beyond ``merge``) and not on the other; 0 otherwise."""
+    ids = set(U.faces[fi])
+    lo = hi = 0.0
+    V = U.V
+    for f in U.faces:
+        if ids.isdisjoint(f):
+            continue
+        for i in f:
+            x = V[i]
+            t = x[0] * n[0] + x[1] * n[1] + x[2] * n[2] - d
+            lo, hi = min(lo, t), max(hi, t)
+    if hi > merge and lo >= -merge:
+        return 1
+    if lo < -merge and hi <= merge:
+        return -1
+    return 0
+
+
+def _closed(U: _Unit) -> bool:
+    """True when every edge of the unit's mesh is used by exactly two faces."""
+    faces = U.faces
+    if not faces:
+        return False
+    cnt: Dict[tuple, int] = defaultdict(int)
+    for f in faces:
+        for a, b in zip(f, f[1:] + f[:1]):
+            cnt[(a, b) if a < b else (b, a)] += 1
+    return all(c == 2 for c in cnt.values())
+
+
+def _outer(ctx: _Context, A: _Unit, B: _Unit) -> int:
+    """Which unit of a pair in contact is the *outer* one (G5a): 0 for A, 1 for B. The one
+    whose mesh is closed when only one is (a room, against which a feature is placed);
+    otherwise the one with the larger bounding box (volume; ties: A, the lower rank)."""
+    ca, cb = _closed(A), _closed(B)
+    if ca != cb:
+        return 0 if ca else 1
+    va = float(np.prod(np.maximum(A.hi - A.lo, 0.0)))
+    vb = float(np.prod(np.maximum(B.hi - B.lo, 0.0)))
+    return 1 if vb > va else 0
+
+
+def _contact_graph(ctx: _Context, pc: "_Pieces", gr: "_Graph", touching: dict, other: _Unit,
+                   outer: bool):
+    """A unit's graph changed around its contact pieces (G5a, rules (b) and (c)).
+
+    ``touching``: contact piece -> True when the two units lie on the same side of the
+    contact plane. An edge between a contact piece and another piece of its faceton is no
+    barrier on the outer unit, and on the inner one for units on opposite sides. On the
+    outer unit, for units on one side: a fold between a contact piece and a piece of
+    another faceton, lying within an intersection S of that piece's face whose partner face
+    is coplanar with the contact piece, is a barrier of those intersections, and the
+    contact piece touches them."""
+    merge = ctx.merge
+    U = pc.U
+    owner = U.owner
+    pieces, adj, cuts = pc.pieces, gr.adj, pc.cuts
+    N, D = ctx.N, ctx.D
+    partner_face = (lambda c: c.fb) if pc.side == 0 else (lambda c: c.fa)
+
+    def coplanar(o1, o2):
+        c = float(N[o1] @ N[o2])
+        return abs(c) >= 1.0 - 1e-9 and abs(float(D[o1]) - math.copysign(1.0, c) * float(D[o2])) <= merge
+
+    def set_bar(p, entry, bar):
+        qj, _, mid = entry[0], entry[1], entry[2]
+        adj[p] = [(e[0], bar) + e[2:] if e is entry else e for e in adj[p]]
+        adj[qj] = [(e[0], bar) + e[2:] if (e[0] == p and e[2] is mid) else e for e in adj[qj]]
+
+    V = pc.V
+    for q in sorted(touching):
+        same_side = touching[q]
+        if not outer and same_side:
+            continue
+        ids_q = pieces[q][0]
+        oq = owner[pieces[q][3]]
+        eq = {}
+        for a, b in zip(ids_q, ids_q[1:] + ids_q[:1]):
+            eq[(a, b) if a < b else (b, a)] = (a, b)
+        for entry in list(adj[q]):
+            p, bar = entry[0], entry[1]
+            op = owner[pieces[p][3]]
+            if op == oq:
+                if bar is not None:
+                    set_bar(q, entry, None)
+                continue
+            if p in touching or bar is not None or not same_side:
+                continue
+            ids_p = pieces[p][0]
+            shared = [eq[k] for k in ((a, b) if a < b else (b, a) for a, b in zip(ids_p, ids_p[1:] + ids_p[:1]))
+                      if k in eq]
+            if len(shared) != 1:
+                continue  # (convex pieces share one edge)
+            a, b = shared[0]
+            pa, pb = V[a], V[b]
+            ks, ts = [], []
+            for k in pc.face_cuts.get(pieces[p][3], ()):
+                c = cuts[k]
+                if not coplanar(other.owner[partner_face(c)], oq):
+                    continue
+                if _off_segment2(c.A, c.B, pa) > merge * merge or _off_segment2(c.A, c.B, pb) > merge * merge:
+                    continue
+                ta, tb = _dot(pa, c.ut), _dot(pb, c.ut)
+                lo, hi = min(ta, tb), max(ta, tb)
+                if min(hi, c.t1) - max(lo, c.t0) <= merge:
+                    continue
+                ts.append(k)
+                if lo >= c.t0 - merge and hi <= c.t1 + merge:
+                    ks.append(k)
+            if ts:
+                gr.touch[q] = sorted(set(gr.touch[q]) | set(ts))
+            if ks:
+                set_bar(q, entry, tuple(sorted(set(ks))))
 
 
 class _Graph:

@@ -46,50 +46,56 @@ G5. **Pair of meshes: segmentation.** Every face of one unit is intersected with
     units do not intersect; coplanar ones that overlap are in *contact* (G5a).
 G5a. **Coplanar contact.** Two faces of the two units on one plane (normals parallel, either
     way; offsets within ``merge``) whose polygons overlap over more than a sliver (area
-    above ``merge`` times perimeter) are in contact. After the splitting of G5, a piece of
-    either face lying wholly (within ``merge``) inside the other face is a *contact piece*.
-    The overlap's boundary is cut where the partner's edge is a fold with a face crossing
-    the plane (a pillar's sides cut the wall along the pillar's back edges, the roof cuts
-    the pillar's back along the wall's top edge), so the overlap is made of contact pieces
-    on both sides. **Contact pieces are dropped from both units**, whatever the flood: the
-    coincident overlap is where the two units touch, and a surface there would be inside
-    the other. The contact wins over G6: a contact piece is dropped even when it holds a
-    faceton's point (a pillar placed over a wall's point takes that strip of the wall).
+    above ``merge`` times perimeter) are in contact. After the splitting of G5, each face
+    in contact is also split along the lines of the partner face's edges where they run
+    through it (mostly these are cuts already: a pillar's sides cut the wall along the
+    pillar's back edges; not where the partner's edge is a seam, or the planes are more
+    than ``eps`` apart), so that the overlap is made of whole pieces on both sides: a piece
+    lying wholly (within ``merge``) inside the partner face is a *contact piece*.
+    **Contact pieces are dropped from both units**, whatever the flood: the coincident
+    overlap is where the two units touch, and a surface there would be inside the other.
+    The contact wins over G6: a contact piece is dropped even when it holds a faceton's
+    point (a pillar placed over a wall's point takes that strip of the wall).
     For the flood, contact pieces are ordinary pieces (they may be seeds: the pillar's
-    kernel point lies in its back face) but for the rules below, which give the result of
-    moving the two units off the plane by a vanishing distance, in the direction that
-    makes sense, before dropping the coincident faces:
+    kernel point lies in its back face) but for the edges next to them, which are made
+    what they would be if the *inner* unit were moved off the plane by a vanishing
+    distance, toward the side it lies on, the *outer* one staying (then the coincident
+    faces are dropped):
     (a) *Sides and roles.* Each unit lies on one side of the plane next to its face (the
-        faces sharing a vertex with it; a face with neighbours on both sides makes no
-        contact). Units on *one side* (a pillar against a wall: both lie in the room):
-        the *inner* unit is taken as moved into the *outer* one; the outer one is the unit
-        whose mesh is closed when only one is (a room; a preset alone is open), else the
-        one with the larger bounding box (ties: the unit of lower rank). Units on
-        *opposite sides* (two rooms sharing a wall) are taken as moved apart.
-    (b) On the outer unit, and on both units on opposite sides, an edge between a contact
-        piece and another piece of its faceton is no barrier: moved off, the partner's
-        faces that cut the face along the contact's boundary no longer reach it.
-    (c) On the outer unit, for units on one side: a fold between a contact piece and a
-        piece of another faceton h, lying within an intersection S of h's face with a
-        partner face coplanar with the contact piece (the roof, cut by the pillar's back
-        along the roof's edge with the wall), is a barrier of S, and the contact piece
-        touches S (G6 arrival): moved in, the partner's face cuts h just beside the fold,
-        and the outer unit reaches that cut through the contact piece. So the pillar's
-        back is closed at the roof (it no longer goes up through it), and the floor and
-        roof do not keep the pillar's footprint through the wall's contact strip.
-    The inner unit floods as before (on one side): from the pillar's back face, over the
-    folds, to its sides. A pair with a contact is flooded in full (no passive components).
+        faces sharing an edge with it vote for the side of their farthest vertex, with the
+        edge's length; a tie makes no contact). The outer unit is the one whose mesh, as
+        it came to the group, is closed when only one is (a room; a preset alone is open),
+        else the one whose mesh as it came has the larger bounding box (ties: the unit of
+        lower rank). On one side (a pillar against a wall: both lie in the room) the
+        inner unit moves into the outer one; on opposite sides (two rooms sharing a wall)
+        the units move apart.
+    (b) An edge between a contact piece and another piece of its faceton stops being a
+        barrier of the intersections whose partner face no longer meets the moved plane:
+        on the outer unit, a partner face reaching only the side the inner unit moves to
+        (the pillar's sides, which cut the wall along the pillar's back edges); on the
+        inner unit, a partner face not reaching that side. A partner face crossing the
+        plane (a beam's bottom passing behind the wall) still cuts it.
+    (c) A fold between a contact piece and a piece p of another faceton, lying within an
+        intersection S of p's face with a partner face coplanar with the contact piece,
+        becomes a barrier of S, and the contact piece touches S (G6 arrival), when the
+        moved partner cuts p just beside the fold: on the outer unit when p reaches the
+        side the inner unit moves to (the roof, cut by the pillar's back along the roof's
+        edge with the wall), on the inner unit when p reaches the other side (a beam's
+        bottom, of the pillar's own group, passing behind the wall). So the pillar's back
+        is closed at the roof (it no longer goes up through it), the floor and roof do not
+        keep the pillar's footprint through the wall's contact strip, and the pillar's
+        group does not flood out behind the wall over its back face.
+    A pair with a contact is flooded in full (no passive components).
     Why: a feature flush against a wall, in a corner, or lying on a wall or ceiling gives
     one closed shell, the wall notched and the feature without its back, wherever it
     sits, in either tree order. Partial overlap: only the overlap goes, the rest of each
     face is what G5-G8 give (a pillar with a top below the ceiling leaves the wall above
-    it; a pillar sticking out through the next wall keeps its inside part). Not covered:
-    planes more than ``eps`` but less than ``merge`` apart (one face is not cut along the
-    other's edges, its pieces straddle the overlap and only the other's pieces go); two
-    features touching each other on opposite sides and each trimmed by a third unit in
-    its own pair (two touching pillars in a room: the floor under their union is enclosed
-    by neither alone and stays); a feature wider than the room, whose G6 region is its
-    contact face (the room is left open there).
+    it; a pillar sticking out through the next wall keeps its inside part; two room groups
+    sharing part of a wall open into each other there). Not covered: two features touching
+    each other and each trimmed by a third unit in its own pair (two touching pillars in a
+    room: the floor under their union is enclosed by neither alone and stays); a feature
+    wider than the room, whose G6 region is its contact face (the room is left open
+    there); features crossing each other as separate units, as without contact.
 G6. **Propagation.** Each unit floods its pieces from its *seeds*: the piece of each kernel
     faceton that holds the kernel's point (or is nearest to it). A unit whose mesh has
     connected components without a kernel seeds each of them with the faceton of that
@@ -479,6 +485,9 @@ class _Unit:
                       [ctx.index[o] for o in mesh.owners],
                       [list(s) if s else [BOX_SOURCE] * len(f)
                        for f, s in zip(mesh.faces, mesh.edge_sources or [()] * len(mesh.faces))])
+        # the mesh as the unit came (for the roles of a contact, G5a): faces and box
+        self.faces0, self.box0 = self.faces, (self.lo, self.hi)
+        self._closed0 = None
 
     def set_mesh(self, V, faces, owner, src, boxes=None, Va=None):
         """Install a mesh; ``boxes`` (per-face lo, hi arrays) and ``Va`` (``V`` as an array)
@@ -878,7 +887,7 @@ class _Pieces:
     """The pieces of one unit's faces after splitting along the cuts (G5)."""
 
     def __init__(self, ctx: _Context, U: _Unit, cuts: List[_Cut], side: int, other_owner, cut_src,
-                 subset: List[int]):
+                 subset: List[int], contact_lines=None):
         self.ctx, self.U = ctx, U
         self.subset = subset
         self.other_owner, self.cut_src = other_owner, cut_src
@@ -944,10 +953,70 @@ class _Pieces:
                 if edges:
                     self._mark_ends(g, edges)
         self.by_face = by_face
+        self._cdir: Dict[int, tuple] = {}
+        if contact_lines:
+            for fi in sorted(contact_lines):
+                self._contact_split(fi, contact_lines[fi], Nt[owner[fi]])
         self._insert_breaks()
 
     def face_pieces(self, fi):
         return self.by_face[fi]
+
+    def _contact_split(self, fi, lines, fn):
+        """Split the pieces of face ``fi`` (normal ``fn``) in contact (G5a) along the lines
+        of the partner faces' edges ``lines`` ((P, Q, source) each), where an edge runs
+        through a piece: so that the overlap is made of whole pieces even where the
+        partner's edge is not a cut (a seam of the partner, or planes apart by more than
+        ``eps``). The new edges are labelled ``("c", j)``: ordinary edges."""
+        eps = self.ctx.eps
+        m = self.ctx.merge
+        V, box, pieces, inw = self.V, self.box, self.pieces, self._inw
+        inward, split = self.U.inward, self._split
+        known = None
+        for P, Q, src in lines:
+            w = _cross(fn, _sub(Q, P))
+            ln = _norm(w)
+            if ln == 0.0:
+                continue
+            n = (w[0] / ln, w[1] / ln, w[2] / ln)
+            d = _dot(n, P)
+            kv = len(self.pk)
+            # the plane's key as a cutting faceton's (plane_keys), either way round: the
+            # vertices are shared with the cuts and splits on the same plane
+            key = (round(n[0] * 1e9), round(n[1] * 1e9), round(n[2] * 1e9), round(d / m))
+            flip = (-key[0], -key[1], -key[2], -key[3])
+            if known is None:
+                known = set(self.pk)
+            self.pk.append(flip if flip in known else key)
+            e = _sub(Q, P)
+            le = _norm(e)
+            self._cdir[kv] = (e[0] / le, e[1] / le, e[2] / le)
+            lab = ("c", kv)
+            out = []
+            for pi in self.by_face[fi]:
+                ids, labs, srcs, _ = pieces[pi]
+                pts = [V[i] for i in ids]
+                sd = [v[0] * n[0] + v[1] * n[1] + v[2] * n[2] - d for v in pts]
+                if max(sd) <= eps or min(sd) >= -eps:
+                    out.append(pi)
+                    continue
+                wi = inw.get(pi)
+                if wi is None:
+                    wi = inw[pi] = inward(ids, pts, fn)
+                if not _enters_inward(wi, P, Q, m):
+                    out.append(pi)
+                    continue
+                pos, neg = split(ids, labs, srcs, sd, n, d, kv, src)
+                pos[1][:] = [lab if x == ("k", kv) else x for x in pos[1]]
+                neg[1][:] = [lab if x == ("k", kv) else x for x in neg[1]]
+                pieces[pi] = [pos[0], pos[1], pos[2], fi]
+                del inw[pi]
+                box[pi] = _bbox([V[i] for i in pos[0]])
+                out.append(pi)
+                pieces.append([neg[0], neg[1], neg[2], fi])
+                box.append(_bbox([V[i] for i in neg[0]]))
+                out.append(len(pieces) - 1)
+            self.by_face[fi] = out
 
     def vertex_array(self) -> np.ndarray:
         """``V`` as an array: the unit's array and the vertices made since (same values)."""
@@ -1126,6 +1195,8 @@ class _Pieces:
         if lab[0] == "e":
             p, q = self.V[lab[1]], self.V[lab[2]]
             return (float(q[0] - p[0]), float(q[1] - p[1]), float(q[2] - p[2]))
+        if lab[0] == "c":
+            return self._cdir[lab[1]]
         return self.cuts[lab[1]].ut
 
     def _insert_breaks(self):
@@ -1267,7 +1338,15 @@ def _bound_pair(ctx: _Context, A: _Unit, B: _Unit, lines: list) -> bool:
         hit = {comp[c.fa if side == 0 else c.fb] for c in cuts}
         hit.update(comp[fc[side]] for fc in contacts)
         subset = [fi for fi in range(len(U.faces)) if comp[fi] in hit]
-        sides.append(_Pieces(ctx, U, cuts, side, other, [ctx.names[o] for o in other], subset))
+        edges = None
+        if contacts:  # the partner faces' edges, to split the faces in contact along (G5a)
+            P = B if side == 0 else A
+            edges = defaultdict(list)
+            for fc in contacts:
+                f = P.faces[fc[1 - side]]
+                name = ctx.names[P.owner[fc[1 - side]]]
+                edges[fc[side]].extend((P.V[a], P.V[b], name) for a, b in zip(f, f[1:] + f[:1]))
+        sides.append(_Pieces(ctx, U, cuts, side, other, [ctx.names[o] for o in other], subset, edges))
     t2 = time.perf_counter()
     # the components of the side with more pieces that hold a kernel point of the other
     # unit are active; its others are decided without flooding them (_flood), or the pair
@@ -1275,9 +1354,9 @@ def _bound_pair(ctx: _Context, A: _Unit, B: _Unit, lines: list) -> bool:
     big = (0 if len(sides[0].pieces) >= len(sides[1].pieces) else 1) if PASSIVE and not contacts else None
     graphs = [_Graph(ctx, pc, near if s == big else None)
               for s, pc, near in zip((0, 1), sides, (B.kp, A.kp))]
-    touching = _contact_pieces(ctx, (A, B), sides, contacts) if contacts else None
+    outer = _outer(ctx, A, B) if contacts else None
+    touching = _contact_pieces(ctx, (A, B), sides, contacts, outer) if contacts else None
     if touching is not None:
-        outer = _outer(ctx, A, B)
         for u in (0, 1):
             _contact_graph(ctx, sides[u], graphs[u], touching[u], sides[1 - u].U, u == outer)
         st["contacts"] += len(contacts)
@@ -1312,114 +1391,148 @@ def _bound_pair(ctx: _Context, A: _Unit, B: _Unit, lines: list) -> bool:
     return changed
 
 
-def _contact_pieces(ctx: _Context, units, sides, contacts):
-    """Per side, the set of its *contact pieces* (G5a): the pieces of a face in contact that
-    lie wholly (within ``merge``) inside the coplanar face of the other unit. None when no
-    piece is one (the contact's boundary was not cut)."""
+def _contact_pieces(ctx: _Context, units, sides, contacts, outer: int):
+    """Per side, its *contact pieces* (G5a): the pieces of a face in contact that lie
+    wholly (within ``merge``) inside the coplanar face of the other unit, each mapped to
+    ``(n, d, s)``: the contact plane ``n . x = d`` and the side ``s`` (+1, -1) of it toward
+    which the inner unit is moved (the side on which it lies). None when no piece is one
+    (the contact's boundary was not cut)."""
     merge = ctx.merge
     out = [dict(), dict()]
     A = units[0]
-    mode = {}
+    plane = {}
     for fa, fb in contacts:
         o = A.owner[fa]
         n, d = ctx.Nt[o], float(ctx.D[o])
         sa, sb = _side(A, fa, n, d, merge), _side(units[1], fb, n, d, merge)
         if sa and sb:
-            mode[(fa, fb)] = sa == sb
+            plane[(fa, fb)] = (n, d, sb if outer == 0 else sa)
     for u in (0, 1):
         pc, other = sides[u], units[1 - u]
         partners: Dict[int, list] = defaultdict(list)
-        for fc, same in mode.items():
-            partners[fc[u]].append((fc[1 - u], same))
+        for fc, pl in plane.items():
+            partners[fc[u]].append((fc[1 - u], pl))
         for fi, fos in partners.items():
             n = ctx.Nt[other.owner[fos[0][0]]]
-            inws = [(_inward([other.V[i] for i in other.faces[fo]], n), same) for fo, same in fos]
+            inws = [(_inward([other.V[i] for i in other.faces[fo]], n), pl) for fo, pl in fos]
             for pi in pc.face_pieces(fi):
                 pts = [pc.V[i] for i in pc.pieces[pi][0]]
-                for w, same in inws:
+                for w, pl in inws:
                     if _inside(pts, w, merge):
-                        out[u][pi] = same
+                        out[u][pi] = pl
                         break
     return out if (out[0] or out[1]) else None
 
 
 def _side(U: _Unit, fi: int, n, d: float, merge: float) -> int:
     """The side of the plane ``n . x = d`` (through face ``fi`` of unit U) on which the
-    unit's mesh lies next to the face: +1 or -1 when the faces sharing a vertex with it
-    lie on that side (beyond ``merge``) and not on the other; 0 otherwise."""
-    ids = set(U.faces[fi])
-    lo = hi = 0.0
+    unit's mesh lies next to the face: +1 or -1, or 0 when undecided. Each face sharing an
+    edge with ``fi`` votes, with the edge's length, for the side of its vertex farthest
+    from the plane (beyond ``merge``); the side with the larger vote wins. (A group's mesh
+    may go on beyond the face at some of its edges, such as a beam's bottom passing a
+    pillar's back: the pillar's sides, along its long edges, outvote it.)"""
+    f0 = U.faces[fi]
     V = U.V
-    for f in U.faces:
-        if ids.isdisjoint(f):
+    length = {}
+    for a, b in zip(f0, f0[1:] + f0[:1]):
+        length[(a, b) if a < b else (b, a)] = _norm(_sub(V[a], V[b]))
+    ids = set(f0)
+    vote = [0.0, 0.0]
+    for g, f in enumerate(U.faces):
+        if g == fi or ids.isdisjoint(f):
             continue
+        w = 0.0
+        for a, b in zip(f, f[1:] + f[:1]):
+            w += length.get((a, b) if a < b else (b, a), 0.0)
+        if not w:
+            continue
+        far = 0.0
         for i in f:
             x = V[i]
             t = x[0] * n[0] + x[1] * n[1] + x[2] * n[2] - d
-            lo, hi = min(lo, t), max(hi, t)
-    if hi > merge and lo >= -merge:
+            if abs(t) > abs(far):
+                far = t
+        if far > merge:
+            vote[0] += w
+        elif far < -merge:
+            vote[1] += w
+    if vote[0] > vote[1]:
         return 1
-    if lo < -merge and hi <= merge:
+    if vote[1] > vote[0]:
         return -1
     return 0
 
 
 def _closed(U: _Unit) -> bool:
-    """True when every edge of the unit's mesh is used by exactly two faces."""
-    faces = U.faces
-    if not faces:
-        return False
-    cnt: Dict[tuple, int] = defaultdict(int)
-    for f in faces:
-        for a, b in zip(f, f[1:] + f[:1]):
-            cnt[(a, b) if a < b else (b, a)] += 1
-    return all(c == 2 for c in cnt.values())
+    """True when every edge of the unit's mesh as it came (before the group's pairs) is
+    used by exactly two faces."""
+    if U._closed0 is None:
+        cnt: Dict[tuple, int] = defaultdict(int)
+        for f in U.faces0:
+            for a, b in zip(f, f[1:] + f[:1]):
+                cnt[(a, b) if a < b else (b, a)] += 1
+        U._closed0 = bool(cnt) and all(c == 2 for c in cnt.values())
+    return U._closed0
 
 
 def _outer(ctx: _Context, A: _Unit, B: _Unit) -> int:
     """Which unit of a pair in contact is the *outer* one (G5a): 0 for A, 1 for B. The one
-    whose mesh is closed when only one is (a room, against which a feature is placed);
-    otherwise the one with the larger bounding box (volume; ties: A, the lower rank)."""
+    whose mesh, as it came to the group, is closed when only one is (a room, against
+    which a feature is placed); otherwise the one whose mesh, as it came, has the larger
+    bounding box (volume; ties: A, the lower rank). (As it came: a room trimmed by an
+    earlier feature is open, and a beam's faces alone span the scene box.)"""
     ca, cb = _closed(A), _closed(B)
     if ca != cb:
         return 0 if ca else 1
-    va = float(np.prod(np.maximum(A.hi - A.lo, 0.0)))
-    vb = float(np.prod(np.maximum(B.hi - B.lo, 0.0)))
+    va = float(np.prod(np.maximum(A.box0[1] - A.box0[0], 0.0)))
+    vb = float(np.prod(np.maximum(B.box0[1] - B.box0[0], 0.0)))
     return 1 if vb > va else 0
 
 
 def _contact_graph(ctx: _Context, pc: "_Pieces", gr: "_Graph", touching: dict, other: _Unit,
                    outer: bool):
-    """A unit's graph changed around its contact pieces (G5a, rules (b) and (c)).
+    """A unit's graph changed around its contact pieces (G5a (b), (c)): the edges next to
+    them as they are once the inner unit is moved off the contact plane, by a vanishing
+    distance, toward the side it lies on (the outer unit stays).
 
-    ``touching``: contact piece -> True when the two units lie on the same side of the
-    contact plane. An edge between a contact piece and another piece of its faceton is no
-    barrier on the outer unit, and on the inner one for units on opposite sides. On the
-    outer unit, for units on one side: a fold between a contact piece and a piece of
-    another faceton, lying within an intersection S of that piece's face whose partner face
-    is coplanar with the contact piece, is a barrier of those intersections, and the
-    contact piece touches them."""
+    ``touching``: contact piece -> (n, d, s) (:func:`_contact_pieces`). (b) An edge between
+    a contact piece and another piece of its faceton stops being a barrier of the
+    intersections whose partner face no longer meets the moved plane: on the outer unit, a
+    partner face with nothing on the side opposite to s (it only touches the plane, from
+    the side the inner unit moves to); on the inner unit, one with nothing on side s.
+    (c) A fold between a contact piece and a piece p of another faceton, lying within an
+    intersection S of p's face whose partner face is coplanar with the contact piece,
+    becomes a barrier of S, and the contact piece touches S, when the moved partner cuts
+    p beside the fold: on the outer unit when p reaches side s, on the inner unit when p
+    reaches the side opposite to s."""
     merge = ctx.merge
     U = pc.U
     owner = U.owner
     pieces, adj, cuts = pc.pieces, gr.adj, pc.cuts
     N, D = ctx.N, ctx.D
     partner_face = (lambda c: c.fb) if pc.side == 0 else (lambda c: c.fa)
+    V = pc.V
 
     def coplanar(o1, o2):
         c = float(N[o1] @ N[o2])
         return abs(c) >= 1.0 - 1e-9 and abs(float(D[o1]) - math.copysign(1.0, c) * float(D[o2])) <= merge
+
+    def reaches(pts, pl, sign):
+        """True when a point of ``pts`` lies beyond ``merge`` on side ``sign * s``."""
+        (n0, n1, n2), d, si = pl
+        k = si * sign
+        return any((x[0] * n0 + x[1] * n1 + x[2] * n2 - d) * k > merge for x in pts)
 
     def set_bar(p, entry, bar):
         qj, _, mid = entry[0], entry[1], entry[2]
         adj[p] = [(e[0], bar) + e[2:] if e is entry else e for e in adj[p]]
         adj[qj] = [(e[0], bar) + e[2:] if (e[0] == p and e[2] is mid) else e for e in adj[qj]]
 
-    V = pc.V
+    # (b): the side a partner face must reach to still cut; (c): the side p must reach
+    cut_side = -1 if outer else 1
+    fold_side = 1 if outer else -1
     for q in sorted(touching):
-        same_side = touching[q]
-        if not outer and same_side:
-            continue
+        pl = touching[q]
         ids_q = pieces[q][0]
         oq = owner[pieces[q][3]]
         eq = {}
@@ -1428,13 +1541,18 @@ def _contact_graph(ctx: _Context, pc: "_Pieces", gr: "_Graph", touching: dict, o
         for entry in list(adj[q]):
             p, bar = entry[0], entry[1]
             op = owner[pieces[p][3]]
-            if op == oq:
+            if op == oq:  # (b)
                 if bar is not None:
-                    set_bar(q, entry, None)
+                    keep = tuple(k for k in bar if reaches(
+                        [other.V[i] for i in other.faces[partner_face(cuts[k])]], pl, cut_side))
+                    if keep != bar:
+                        set_bar(q, entry, keep or None)
                 continue
-            if p in touching or bar is not None or not same_side:
+            if p in touching or bar is not None:  # (c)
                 continue
             ids_p = pieces[p][0]
+            if not reaches([V[i] for i in ids_p], pl, fold_side):
+                continue
             shared = [eq[k] for k in ((a, b) if a < b else (b, a) for a, b in zip(ids_p, ids_p[1:] + ids_p[:1]))
                       if k in eq]
             if len(shared) != 1:

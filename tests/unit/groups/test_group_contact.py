@@ -19,7 +19,7 @@ import pytest
 
 from FacetonWorkbench.bounding import Faceton, Group, bound
 from FacetonWorkbench.bounding import groups as G
-from FacetonWorkbench.bounding.presets import cylinder, quad_pillar, triple_beam
+from FacetonWorkbench.bounding.presets import cylinder, dual, quad_pillar, triple_beam
 from FacetonWorkbench.bounding.transform import Pose
 
 from group_checks import check_group_mesh, signature
@@ -61,12 +61,12 @@ def bounded(t, stats=None):
     return m
 
 
-def assert_one_closed_shell(mesh, t, volume, lo=(0, 0, 0), hi=(SX, SY, SZ)):
+def assert_one_closed_shell(mesh, t, volume, lo=(0, 0, 0), hi=(SX, SY, SZ), rel=1e-9):
     # the contact wins over "the loose unit keeps the piece holding each point" (G6):
     # a wall whose point lies in the contact has no face there, so points are not checked
     check_group_mesh(mesh, t.facetons(), closed=True, points=False)
     assert len(mesh.shells) == 1 and mesh.shells[0].closed
-    assert mesh.shells[0].volume == pytest.approx(volume, rel=1e-9)
+    assert mesh.shells[0].volume == pytest.approx(volume, rel=rel)
     V = mesh.vertices
     tol = 1e-6
     assert (V >= np.asarray(lo) - tol).all() and (V <= np.asarray(hi) + tol).all(), \
@@ -282,3 +282,58 @@ def test_contact_passive_on_and_off_agree(monkeypatch):
     monkeypatch.setattr(G, "PASSIVE", False)
     b = bound(t)
     assert signature(a) == signature(b)
+
+
+def beam_along_south_wall(name="b"):
+    """A two-sided beam under the ceiling along the south wall, 250 x 250, solid y < 250,
+    z > 2750 (its faces alone reach behind the wall)."""
+    return dual(name, Pose.at((SX / 2, 250.0, SZ - 250.0), (0, 0, 1), 180), scale=250)
+
+
+@pytest.mark.parametrize("first", [False, True])
+def test_pillar_and_beam_group_against_a_wall(first):
+    """A group of a pillar flush against the south wall and a beam along that wall under
+    the ceiling, through the pillar: the beam's bottom passes behind the wall at the top of
+    the pillar's back, and the group must not flood out there (G5a (c), inner unit)."""
+    g = Group("g", (pillar(1200.0, 150.0), beam_along_south_wall()), "p.0")
+    t = tree(g, first)
+    m = bounded(t)
+    beam = 4000.0 * 250.0 * 250.0
+    assert_one_closed_shell(m, t, ROOM_VOLUME - PILLAR_VOLUME - beam + 300.0 * 250.0 * 250.0)
+    assert "p.0" in m.empty
+
+
+@pytest.mark.parametrize("nx,ny", [(2, 1), (1, 2)])
+def test_rooms_of_a_block_each_with_a_flush_group(nx, ny):
+    """The benchmark's groups (a pillar and a beam along the north wall) with the pillars
+    moved flush against the south walls, in a block of rooms bounded as one loose unit.
+    The roles are taken from the meshes as they came to the group: trimmed by the first
+    group, the rooms' mesh is open, and a beam's faces alone span the scene box."""
+    plain = []
+    groups = []
+    for i in range(nx):
+        for j in range(ny):
+            x0, y0 = i * (SX + 1000.0), j * (SY + 1000.0)
+            plain += box(f"r{i}{j}", (x0, y0, 0), (x0 + SX, y0 + SY, SZ))
+            k = len(groups)
+            p = pillar(x0 + 1200.0, y0 + 150.0, name=f"g{k}.p")
+            b = dual(f"g{k}.b", Pose.at((x0 + SX / 2, y0 + SY - 250.0, SZ - 250.0)), scale=250)
+            groups.append(Group(f"g{k}", (p, b), p.kernel))
+    t = Group("house", tuple(plain) + tuple(groups))
+    m = bounded(t)
+    check_group_mesh(m, t.facetons(), closed=True, points=False)
+    vol = ROOM_VOLUME - PILLAR_VOLUME - 4000.0 * 250.0 * 250.0
+    assert len(m.shells) == 2
+    assert [s.volume for s in m.shells] == pytest.approx([vol, vol], rel=1e-9)
+
+
+@pytest.mark.parametrize("off", [1e-9, 1e-6, 1e-4, 1e-3])
+def test_pillar_within_the_merge_tolerance_of_the_wall(off):
+    """Planes apart by more than the kernel's eps but within merge: the wall is not cut by
+    the pillar's sides (they do not reach its plane within eps), so the faces in contact
+    are split along the partner's edges; the pillar's sides share the cut vertices."""
+    t = tree(pillar(1000.0, 150.0 + off), False)
+    m = bounded(t)
+    # (the slab of 300 x 3000 x off between pillar and wall is within the volume's tolerance)
+    assert_one_closed_shell(m, t, ROOM_VOLUME - PILLAR_VOLUME, rel=1e-7)
+    assert owners(m) == SOUTH

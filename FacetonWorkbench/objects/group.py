@@ -102,17 +102,49 @@ def is_preset(obj) -> bool:
     return bool(getattr(obj, "Preset", ""))
 
 
-def tree_of(obj) -> Node:
-    """The subtree under a group or model, with facetons in document coordinates."""
+_Z = FreeCAD.Vector(0, 0, 1)
+
+
+def _placement_chain(obj) -> list:
+    """The Placements that take a member of ``obj`` into document coordinates, innermost
+    first: ``obj``'s own, then those of the GeoFeatureGroups above it (the walk of
+    :func:`.common.global_placement`)."""
+    chain = [obj.Placement]
+    seen = {obj.Name}
+    parent = obj.getParentGeoFeatureGroup()
+    while parent is not None and parent.Name not in seen:
+        seen.add(parent.Name)
+        chain.append(parent.Placement)
+        parent = parent.getParentGeoFeatureGroup()
+    return chain
+
+
+def tree_of(obj, _chain=None) -> Node:
+    """The subtree under a group or model, with facetons in document coordinates.
+
+    Called every frame of a drag preview, so the placements of the groups above are read
+    once per group (``_chain``, innermost first), not walked again for every faceton; the
+    products are taken in :func:`.common.global_placement`'s order, so the points and
+    normals are bit for bit those of :func:`.faceton.point_normal`."""
     if is_preset(obj):
         return _preset_node(obj)
+    chain = _placement_chain(obj) if _chain is None else _chain
     children = []
     for child in obj.Group:
         if is_faceton(child):
-            p, n = point_normal(child)
-            children.append(bounding.Faceton(child.Name, p, n))
+            if child.getParentGeoFeatureGroup() is obj:
+                pl = child.Placement
+                for outer in chain:
+                    pl = outer.multiply(pl)
+                b = pl.Base
+                n = pl.Rotation.multVec(_Z)
+                children.append(bounding.Faceton(child.Name, (b.x, b.y, b.z), (n.x, n.y, n.z)))
+            else:   # not placed by obj (never for a sane document): the general walk
+                p, n = point_normal(child)
+                children.append(bounding.Faceton(child.Name, p, n))
         elif is_group(child):
-            children.append(tree_of(child))
+            sub = [child.Placement] + chain if child.getParentGeoFeatureGroup() is obj else None
+            children.append(tree_of(child, sub))
     kernel = obj.Kernel.Name if getattr(obj, "Kernel", None) is not None else None
     return Node(obj.Name, children, kernel)
 

@@ -149,6 +149,29 @@ class TestGroups(DocTestCase):
         self.assertAlmostEqual(point_normal(fs["roof"])[0][2], 3000.0)
         self.assertAlmostEqual(model.Volume, 4000 * 3000 * 3000.0, delta=1.0)
 
+    def test_tree_of_matches_point_normal_bit_for_bit(self):
+        """tree_of reads each group's placements once (the drag preview calls it every
+        frame); the facetons must be exactly point_normal's, through rotated nested groups,
+        a preset, and a model that is itself placed inside an App::Part."""
+        model, fs = self.box_model()
+        part = self.doc.addObject("App::Part", "Holder")
+        part.addObject(model)
+        part.Placement = FreeCAD.Placement(V(120.5, -33.25, 7.0), FreeCAD.Rotation(V(1, 2, 3), 17))
+        model.Placement = FreeCAD.Placement(V(-4.5, 9.0, 1.0), FreeCAD.Rotation(V(0, 0, 1), 31))
+        inner = make.make_group([fs["roof"], fs["east"]], kernel=fs["roof"])
+        outer = make.make_group([inner, fs["north"]], kernel=fs["north"])
+        inner.Placement = FreeCAD.Placement(V(10, 20, 30), FreeCAD.Rotation(V(1, 0, 1), 7.5))
+        outer.Placement = FreeCAD.Placement(V(-3, 0.125, 500), FreeCAD.Rotation(V(0, 1, 1), -12))
+        make.make_preset("dual", (1000, 1000, 1000), (0, 0, 1), parent=outer)
+        self.doc.recompute()
+        got = {f.name: f for f in flatten(tree_of(model))}
+        self.assertGreater(len(got), len(fs))          # the preset's facetons are in too
+        for o in fs.values():
+            p, n = point_normal(o)
+            want = Faceton(o.Name, p, n)
+            self.assertEqual((got[o.Name].point, got[o.Name].normal), (want.point, want.normal),
+                             o.Label)
+
     def test_bad_group_requests_make_nothing(self):
         model, fs = self.box_model()
         n, undo = len(self.doc.Objects), self.doc.UndoCount

@@ -6,10 +6,17 @@ uploads its mesh into one ``SoCoordinate3`` + ``SoIndexedFaceSet`` (the faces ar
 polygons, so Coin triangulates them itself) + an ``SoIndexedLineSet`` for open edges; the
 shells are rebuilt once, when the gesture ends. The node lives in the active view's scene
 graph in document coordinates.
+
+While a preview exists, the objects alive when it was made (FreeCAD's own, well over 100,000
+in a GUI session) are frozen out of Python's cyclic garbage collector (``gc.freeze``): a
+full collection walks them all, ~27 ms, and fell on about one frame in a hundred, a
+dropped frame each time. The gesture's own garbage is still collected as usual; the frozen
+objects return to the collector when the last preview is removed.
 """
 
 from __future__ import annotations
 
+import gc
 import time
 
 import numpy as np
@@ -26,6 +33,30 @@ def model_mesh(model):
     the model's ``execute`` uses, so the preview is what the shells become."""
     from ..objects import group
     return group.bound_tree(group.tree_of(model), model.Proxy.ground(model), model.Proxy.margin(model))
+
+
+_freezers = 0        # previews alive that froze the heap (the first one froze it)
+_we_froze = False
+
+
+def _freeze():
+    global _freezers, _we_froze
+    if _freezers == 0:
+        # someone else's freeze is left alone (and not undone by our unfreeze)
+        _we_froze = gc.get_freeze_count() == 0
+        if _we_froze:
+            gc.freeze()
+    _freezers += 1
+
+
+def _unfreeze():
+    global _freezers, _we_froze
+    if _freezers == 0:
+        return
+    _freezers -= 1
+    if _freezers == 0 and _we_froze:
+        _we_froze = False
+        gc.unfreeze()
 
 
 class MeshPreview:
@@ -63,6 +94,7 @@ class MeshPreview:
             self.root.addChild(n)
         self.view.getSceneGraph().addChild(self.root)
         self.attached = True
+        _freeze()
         self.last_upload_ms = 0.0
 
     def show(self, mesh) -> float:
@@ -102,3 +134,4 @@ class MeshPreview:
             except Exception:   # the view was closed meanwhile
                 pass
             self.attached = False
+            _unfreeze()

@@ -5,6 +5,7 @@ real (Qt) dialogs answered from a timer, devices are real sources (a replayed se
 a serial port that does not exist), screenshots come from the 3D view.
 """
 
+import gc
 import json
 import os
 import tempfile
@@ -489,13 +490,37 @@ class TestDevice(GuiCase):
                          + ctl.preview.box_faces.coordIndex.getNum() > 0, True)
         self.assertAlmostEqual(model.Shape.BoundBox.ZMax, 2500.0, places=3,
                                msg="no B-rep rebuild while dragging")
+        self.assertGreater(gc.get_freeze_count(), 0, "the heap is frozen out of gc while dragging")
         shot("gui_drag_preview")
         b.release()
         process()
         self.assertIsNone(ctl.preview)
+        self.assertEqual(gc.get_freeze_count(), 0, "and back in the collector after the drag")
         self.assertNotEqual(vp.ViewObject.SwitchNode.whichChild.getValue(), -1)
         self.assertAlmostEqual(model.Shape.BoundBox.ZMax, 4000.0, places=3)
         self.assertAlmostEqual(model.Volume, 4000.0 * 3000.0 * 4000.0, delta=10.0)
+
+    def test_preview_gc_freeze_nests_and_leaves_a_foreign_freeze_alone(self):
+        from FacetonWorkbench.gui.preview import MeshPreview
+        self.assertEqual(gc.get_freeze_count(), 0)
+        a = MeshPreview()
+        n = gc.get_freeze_count()
+        self.assertGreater(n, 0)
+        b = MeshPreview()                       # a second preview does not freeze again
+        self.assertEqual(gc.get_freeze_count(), n)
+        a.remove()
+        a.remove()                              # twice: no second unfreeze
+        self.assertEqual(gc.get_freeze_count(), n, "still frozen while b is shown")
+        b.remove()
+        self.assertEqual(gc.get_freeze_count(), 0)
+        gc.freeze()                             # somebody else's freeze
+        try:
+            n = gc.get_freeze_count()
+            c = MeshPreview()
+            c.remove()
+            self.assertEqual(gc.get_freeze_count(), n, "a foreign freeze is not undone")
+        finally:
+            gc.unfreeze()
 
 
 def task_button(which):

@@ -337,3 +337,25 @@ def test_pillar_within_the_merge_tolerance_of_the_wall(off):
     # (the slab of 300 x 3000 x off between pillar and wall is within the volume's tolerance)
     assert_one_closed_shell(m, t, ROOM_VOLUME - PILLAR_VOLUME, rel=1e-7)
     assert owners(m) == SOUTH
+
+
+@pytest.mark.parametrize("first", [False, True])
+@pytest.mark.parametrize("lo,hi,wall_faces", [
+    ((1000, 0, 2500), (1600, 500, 3000), 3),   # a box under the ceiling against the south wall
+    ((1000, 0, 1000), (1600, 500, 2000), 4),   # a shelf on the south wall, clear of floor and ceiling
+    ((0, 2000, 2500), (800, 2600, 3000), 3),   # under the ceiling against the west wall
+])
+def test_box_flush_on_wall_and_ceiling(lo, hi, wall_faces, first):
+    """A closed box group lying on a wall (and the ceiling): the wall gets a hole or a
+    notch of the box's back, the ceiling one of its top; the box has neither."""
+    cab = Group("c", tuple(box("c", lo, hi)), "cz-")
+    t = tree(cab, first)
+    m = bounded(t)
+    size = np.subtract(hi, lo)
+    assert_one_closed_shell(m, t, ROOM_VOLUME - float(np.prod(size)))
+    wall = "ry-" if lo[1] == 0 else "rx-"
+    back = "cy-" if lo[1] == 0 else "cx-"
+    assert owners(m)[wall] == wall_faces
+    assert back in m.empty
+    if hi[2] == SZ:
+        assert "cz+" in m.empty

@@ -91,9 +91,11 @@ G5a. **Coplanar contact.** Two faces of the two units on one plane (normals para
     sits, in either tree order. Partial overlap: only the overlap goes, the rest of each
     face is what G5-G8 give (a pillar with a top below the ceiling leaves the wall above
     it; a pillar sticking out through the next wall keeps its inside part; two room groups
-    sharing part of a wall open into each other there). Not covered: two features touching
-    each other and each trimmed by a third unit in its own pair (two touching pillars in a
-    room: the floor under their union is enclosed by neither alone and stays); a feature
+    sharing part of a wall open into each other there; two box groups side by side, or
+    stacked, lose their touching faces too). Not covered: two open features (presets: a
+    pillar alone is an open tube) touching each other, each then trimmed by a third unit in
+    its own pair (two touching pillars in a room: the floor under their union is enclosed
+    by neither alone and stays); a feature
     wider than the room, whose G6 region is its contact face (the room is left open
     there); features crossing each other as separate units, as without contact.
 G6. **Propagation.** Each unit floods its pieces from its *seeds*: the piece of each kernel

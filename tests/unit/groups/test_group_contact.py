@@ -359,3 +359,29 @@ def test_box_flush_on_wall_and_ceiling(lo, hi, wall_faces, first):
     assert back in m.empty
     if hi[2] == SZ:
         assert "cz+" in m.empty
+
+
+@pytest.mark.parametrize("first", [False, True])
+@pytest.mark.parametrize("lo2,hi2", [((1600, 0, 0), (2200, 500, 900)),      # side by side on the wall
+                                     ((1000, 0, 900), (1600, 500, 1800))])  # stacked
+def test_two_cabinets_touching_each_other_and_the_wall(lo2, hi2, first):
+    """Two closed box groups touching each other (units on opposite sides of that contact)
+    and the wall and floor: their touching faces go too, one closed shell."""
+    c = Group("c", tuple(box("c", (1000, 0, 0), (1600, 500, 900))), "cz-")
+    d = Group("d", tuple(box("d", lo2, hi2)), "dz-")
+    t = Group("house", ((c, d) if first else (d, c)) + tuple(ROOM))
+    m = bounded(t)
+    assert_one_closed_shell(m, t, ROOM_VOLUME - 2 * 600.0 * 500.0 * 900.0)
+    touching = ("cx+", "dx-") if lo2[0] == 1600 else ("cz+", "dz-")
+    assert set(touching) <= set(m.empty)
+
+
+def test_two_pillars_touching_each_other_is_a_known_limit():
+    """Documented limit: two open features (presets alone are open tubes) touching each
+    other in a room. Their touching faces go in their own pair, before each is trimmed by
+    the room, and then neither encloses the floor under their union on its own: the mesh is
+    valid but not closed. (Before G5a it was not closed either.)"""
+    t = Group("house", tuple(ROOM) + (pillar(1000.0, 1500.0), pillar(1300.0, 1500.0, name="q")))
+    m = bounded(t)
+    check_group_mesh(m, t.facetons(), points=False)
+    assert not m.is_closed

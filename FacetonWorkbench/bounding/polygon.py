@@ -106,6 +106,13 @@ def _clip_loop(poly, labels, s, new_label, eps, merge):
     n = len(out)
     if n < 2:
         return out, lab
+    return _fuse_new(out, lab, new, merge)
+
+
+def _fuse_new(out, lab, new, merge):
+    """(out, lab), through :func:`dedupe` when a vertex ``out[k]``, k in ``new`` (modulo
+    the length), and its successor, neighbours the clip made, are closer than ``merge``."""
+    n = len(out)
     m2 = merge * merge
     for k in new:
         a = out[k % n]
@@ -157,20 +164,17 @@ def _clip_run(poly, labels, s, new_label, eps, merge):
         stop = a if wrap else m
         out = [x2] + poly[b + 1:stop] + [x1]
         lab = [labels[b]] + labels[b + 1:stop] + [new_label]
+        i = len(out) - 1
     elif b == m - 1:
         out = poly[:a] + [x1, x2]
         lab = labels[:a] + [new_label, labels[b]]
+        i = a
     else:
         out = poly[:a] + [x1, x2] + poly[b + 1:]
         lab = labels[:a] + [new_label, labels[b]] + labels[b + 1:]
-    m2 = merge * merge
-    for p, q in ((poly[before], x1), (x1, x2), (x2, poly[after])):
-        dx = p[0] - q[0]
-        dy = p[1] - q[1]
-        dz = p[2] - q[2]
-        if dx * dx + dy * dy + dz * dz <= m2:
-            return dedupe(out, lab, merge)
-    return out, lab
+        i = a
+    # the new neighbours: (before, x1), (x1, x2), (x2, after), with x1 at out[i]
+    return _fuse_new(out, lab, (i - 1, i, i + 1), merge)
 
 
 def dedupe(poly, labels, merge):

@@ -44,6 +44,23 @@ def _expand(lo: np.ndarray, hi: np.ndarray):
     return owner, pos
 
 
+def _grid(points: np.ndarray, size: float):
+    """Cells of ``size`` (from the lowest point), and the points sorted by cell key:
+    (cells, order, sorted keys)."""
+    cells = _cells(points, size, points.min(axis=0))
+    keys = _keys(cells)
+    order = np.argsort(keys, kind="stable")
+    return cells, order, keys[order]
+
+
+def _within(points: np.ndarray, a: np.ndarray, b: np.ndarray, radius: float):
+    """The candidate pairs (a, b) that are really within ``radius`` (and not a point
+    with itself)."""
+    d = points[a] - points[b]
+    keep = (np.einsum("ij,ij->i", d, d) <= radius * radius) & (a != b)
+    return a[keep], b[keep]
+
+
 def neighbours(points: np.ndarray, radius: float, query: np.ndarray | None = None):
     """All (q, j) with |points[q] - points[j]| <= radius, q in ``query`` (default all), q != j.
 
@@ -53,11 +70,7 @@ def neighbours(points: np.ndarray, radius: float, query: np.ndarray | None = Non
     n = len(points)
     if n == 0:
         return np.zeros(0, np.int64), np.zeros(0, np.int64)
-    origin = points.min(axis=0)
-    cells = _cells(points, radius, origin)
-    keys = _keys(cells)
-    order = np.argsort(keys, kind="stable")
-    skeys = keys[order]
+    cells, order, skeys = _grid(points, radius)
     q = np.arange(n) if query is None else np.asarray(query, dtype=np.int64)
     # all 27 neighbour cells of every query point in one vectorised lookup
     k = _keys((cells[q][:, None, :] + _OFFSETS[None, :, :]).reshape(-1, 3))
@@ -66,11 +79,7 @@ def neighbours(points: np.ndarray, radius: float, query: np.ndarray | None = Non
     owner, pos = _expand(lo, hi)
     if len(owner) == 0:
         return np.zeros(0, np.int64), np.zeros(0, np.int64)
-    qi = q[owner // len(_OFFSETS)]
-    qj = order[pos]
-    diff = points[qi] - points[qj]
-    keep = (np.einsum("ij,ij->i", diff, diff) <= radius * radius) & (qi != qj)
-    return qi[keep], qj[keep]
+    return _within(points, q[owner // len(_OFFSETS)], order[pos], radius)
 
 
 def pairs_within(points: np.ndarray, radius: float):
@@ -81,11 +90,7 @@ def pairs_within(points: np.ndarray, radius: float):
     n = len(points)
     if n < 2:
         return np.zeros(0, np.int64), np.zeros(0, np.int64)
-    origin = points.min(axis=0)
-    cells = _cells(points, radius, origin)
-    keys = _keys(cells)
-    order = np.argsort(keys, kind="stable")
-    skeys = keys[order]
+    cells, order, skeys = _grid(points, radius)
     # pairs inside one cell (one run of equal keys): each point with those after it
     run_end = np.searchsorted(skeys, skeys, "right")
     own, pos = _expand(np.arange(1, n + 1), run_end)
@@ -98,10 +103,7 @@ def pairs_within(points: np.ndarray, radius: float):
     own, pos = _expand(lo, hi)
     first.append(order[own // len(_HALF)])
     second.append(order[pos])
-    qi, qj = np.concatenate(first), np.concatenate(second)
-    diff = points[qi] - points[qj]
-    keep = (np.einsum("ij,ij->i", diff, diff) <= radius * radius) & (qi != qj)
-    return qi[keep], qj[keep]
+    return _within(points, np.concatenate(first), np.concatenate(second), radius)
 
 
 def close_pairs(points: np.ndarray, radius: float):
@@ -142,11 +144,7 @@ def close_pairs(points: np.ndarray, radius: float):
         out_b.append(qb)
     if not out_a:
         return np.zeros(0, np.int64), np.zeros(0, np.int64)
-    a = np.concatenate(out_a)
-    b = np.concatenate(out_b)
-    d = points[a] - points[b]
-    keep = (np.einsum("ij,ij->i", d, d) <= radius * radius) & (a != b)
-    return a[keep], b[keep]
+    return _within(points, np.concatenate(out_a), np.concatenate(out_b), radius)
 
 
 def clusters(points: np.ndarray, radius: float, group: np.ndarray | None = None) -> np.ndarray:

@@ -545,6 +545,7 @@ class ListState(State):
         self._labels = [list(l) for l in labels]
         self.cnt = [len(p) for p in self._polys]
         self.r = [P.radius(p, self.pts[i]) if p else 0.0 for i, p in enumerate(self._polys)]
+        self._stale = [0] * setup.n  # clips since the radius of a long polygon was measured
 
     def poly(self, i):
         return self._polys[i], self._labels[i]
@@ -562,6 +563,13 @@ class ListState(State):
             poly, labs = [], []
         self._polys[i], self._labels[i] = poly, labs
         self.cnt[i] = len(poly)
+        if len(poly) >= P.LONG and self._stale[i] < STALE_CLIPS:
+            # a clip keeps the polygon inside the old one, so the old radius still bounds
+            # it: only the pruning is looser (no result changes), and a long polygon (a
+            # tower's roof) is not walked again after each of its many clips
+            self._stale[i] += 1
+            return
+        self._stale[i] = 0
         self.r[i] = P.radius(poly, self.pts[i]) if poly else 0.0
 
     def run(self, ii, jj, dist, stats):
@@ -589,6 +597,7 @@ class ListState(State):
 
 
 PARALLEL = 1e-12  # |n_a x n_b| below this: the planes are parallel
+STALE_CLIPS = 8  # a long polygon's reach radius is measured again after this many clips
 
 
 def _screen(state: State, ii: np.ndarray, jj: np.ndarray, dist: np.ndarray) -> np.ndarray:

@@ -10,7 +10,15 @@ while a device grab drags a roof up and down, frame by frame:
 
 * **preview** (what the workbench does): the binding applies the pose (clutch, Placement),
   the kernel bounds the model (``bounding.bound`` via the model's tree) and the mesh is
-  uploaded into Coin (``gui.preview.MeshPreview``); the split is kernel / upload / binding;
+  uploaded into Coin (``gui.preview.MeshPreview``); the split is kernel / upload / binding,
+  and the kernel row includes reading the facetons from the document (``tree_of``, also
+  shown on its own line);
+* **bound alone here**: the same facetons bounded in the same process with no drag and no
+  redraw in between (best of 20) -- the reference for the kernel row. It is ~10-15 % above
+  the same call in a plain ``/usr/bin/python3``, because FreeCAD runs CPython from the
+  shared ``libpython3.11.so`` (Debian's ``/usr/bin/python3`` is linked statically); a
+  redraw between frames adds ~1 ms of CPU time to the next kernel call (the software
+  renderer under Xvfb evicts the caches);
 * **release**: the one Part rebuild when the gesture ends (``doc.recompute()``);
 * **baseline**, side by side on the same model and poses: rebuild the Part shells every
   frame (Placement + ``doc.recompute()``: kernel, B-rep, view-provider updates), i.e. what
@@ -88,9 +96,11 @@ def run_in_gui(frames=120, which="grid"):
     from PySide import QtGui
 
     from FacetonWorkbench import binding as bindmod
+    from FacetonWorkbench import bounding
     from FacetonWorkbench import make
     from FacetonWorkbench.devices import Pose
     from FacetonWorkbench.gui.preview import MeshPreview, model_mesh
+    from FacetonWorkbench.objects import group
 
     FreeCADGui.activateWorkbench("FacetonWorkbench")
     doc = FreeCAD.newDocument("BenchGui")
@@ -118,21 +128,32 @@ def run_in_gui(frames=120, which="grid"):
     preview = MeshPreview(view)
     vp = model.ViewObject.Proxy
     vp.hide_shell()
-    t_bind, t_kernel, t_upload, t_frame = [], [], [], []
+    t_bind, t_tree, t_kernel, t_upload, t_frame = [], [], [], [], []
+    ground, margin = model.Proxy.ground(model), model.Proxy.margin(model)
     for pose in poses():
         t0 = time.perf_counter()
         b.feed(pose)
         t1 = time.perf_counter()
-        mesh = model_mesh(model)
+        tree = group.tree_of(model)               # model_mesh(model), in its two steps
+        t1b = time.perf_counter()
+        mesh = group.bound_tree(tree, ground, margin)
         t2 = time.perf_counter()
         preview.show(mesh)
         t3 = time.perf_counter()
         QtGui.QApplication.processEvents()
         t_bind.append((t1 - t0) * 1e3)
-        t_kernel.append((t2 - t1) * 1e3)
+        t_tree.append((t1b - t1) * 1e3)
+        t_kernel.append((t2 - t1) * 1e3)     # document read + bound, as model_mesh
         t_upload.append((t3 - t2) * 1e3)
         t_frame.append((t3 - t0) * 1e3)
     faces = len(mesh.faces)
+    # the same facetons bounded in this process with no drag and no redraw in between
+    facetons = group.flatten(group.tree_of(model))
+    t_alone = []
+    for _ in range(20):
+        t0 = time.perf_counter()
+        bounding.bound(facetons, ground=ground, margin=margin)
+        t_alone.append((time.perf_counter() - t0) * 1e3)
     t0 = time.perf_counter()
     b.release()                                   # one recompute: Part shells rebuilt
     t_release = (time.perf_counter() - t0) * 1e3
@@ -158,6 +179,7 @@ def run_in_gui(frames=120, which="grid"):
     rows = [
         ("binding (clutch + Placement)", t_bind),
         ("kernel (bound 100 facetons)", t_kernel),
+        ("  of which reading the document", t_tree),
         ("mesh upload to Coin", t_upload),
         ("preview frame total", t_frame),
         ("baseline: Part rebuild per frame", t_base),
@@ -168,6 +190,7 @@ def run_in_gui(frames=120, which="grid"):
     for name, v in rows:
         lines.append(f"{name:36s} {med(v):10.2f} {pct(v, 0.9):9.2f}")
     lines.append(f"{'Part rebuild on release (once)':36s} {t_release:10.2f}")
+    lines.append(f"{'bound alone here, no drag (best/20)':36s} {min(t_alone):10.2f}")
     ratio = med(t_base) / med(t_frame)
     lines.append(f"ratio baseline / preview per frame: {ratio:.2f}x")
     verdict = "meets" if med(t_frame) <= TARGET_MS else "MISSES"

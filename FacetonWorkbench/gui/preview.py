@@ -94,6 +94,11 @@ class MeshPreview:
             self.root.addChild(n)
         self.view.getSceneGraph().addChild(self.root)
         self.attached = True
+        # the fields show() writes every frame, looked up once (a pivy field lookup by
+        # attribute costs ~60 us)
+        self._point = self.coords.point
+        self._index_fields = (self.faces.coordIndex, self.box_faces.coordIndex,
+                              self.edges.coordIndex, self.open_edges.coordIndex)
         _freeze()
         self.last_upload_ms = 0.0
 
@@ -103,9 +108,9 @@ class MeshPreview:
         t0 = time.perf_counter()
         v = np.asarray(mesh.vertices, dtype=float)
         n = len(v)
-        self.coords.point.setNum(n)
+        self._point.setNum(n)
         if n:
-            self.coords.point.setValues(0, n, v.tolist())
+            self._point.setValues(0, n, v.tolist())
         face_idx, edge_idx = [], []
         box = set(mesh.box_faces)
         box_idx = []
@@ -118,9 +123,7 @@ class MeshPreview:
         open_idx = np.column_stack([mesh.open_edges,
                                     np.full(len(mesh.open_edges), -1)]).ravel().tolist() \
             if len(mesh.open_edges) else []
-        for field, idx in ((self.faces.coordIndex, face_idx), (self.box_faces.coordIndex, box_idx),
-                           (self.edges.coordIndex, edge_idx),
-                           (self.open_edges.coordIndex, open_idx)):
+        for field, idx in zip(self._index_fields, (face_idx, box_idx, edge_idx, open_idx)):
             field.setNum(len(idx))
             if idx:
                 field.setValues(0, len(idx), idx)

@@ -123,6 +123,10 @@ class ViewProviderFaceton(_Base):
         # chain applied and place the disk ourselves (groups do not nest their members'
         # scene graphs, so a faceton's own transform is only its local placement)
         self.placement = coin.SoTransform()
+        # the transform's two fields, looked up once: place() runs every frame of a drag,
+        # and pivy's field lookup by attribute costs ~60 us each time
+        self._translation = self.placement.translation
+        self._rotation = self.placement.rotation
         hints = coin.SoShapeHints()
         hints.vertexOrdering = coin.SoShapeHints.UNKNOWN_ORDERING
         self.material = coin.SoMaterial()
@@ -166,12 +170,13 @@ class ViewProviderFaceton(_Base):
     def place(self):
         """Put the disk at the faceton's document placement."""
         obj = getattr(self, "Object", None)
-        if obj is None or not hasattr(self, "placement"):
+        if obj is None or not hasattr(self, "_translation"):
             return
         pl = obj.getGlobalPlacement()
-        self.placement.translation = tuple(pl.Base)
+        b = pl.Base
+        self._translation.setValue(b.x, b.y, b.z)
         x, y, z, w = pl.Rotation.Q
-        self.placement.rotation.setValue(x, y, z, w)
+        self._rotation.setValue(x, y, z, w)
 
     def onChanged(self, vobj, prop):
         pass

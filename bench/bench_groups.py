@@ -114,7 +114,7 @@ def main():
     print(f"groups bounded {int(stats['groups'])}, unit pairs {int(stats['unit_pairs'])}, "
           f"intersecting {int(stats['intersecting_pairs'])}, intersections {int(stats['intersections'])}, "
           f"fronts closed {int(stats.get('closed_fronts', 0))} / open {int(stats.get('open_fronts', 0))}, "
-          f"passive pieces {int(stats.get('passive_pieces', 0))} (pairs flooded again "
+          f"passive faces {int(stats.get('passive_faces', 0))} (pairs flooded again "
           f"{int(stats.get('passive_retries', 0))})")
     print(f"target <= 50 ms: {'met' if t_tree <= 0.050 else 'NOT met'}")
     # the interactive case: one room and one feature (the figure scenes in examples/)

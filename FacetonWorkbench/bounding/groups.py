@@ -111,6 +111,17 @@ G6. **Propagation.** Each unit floods its pieces from its *seeds*: the piece of 
     otherwise it is *open* and the flood goes on beyond it (instantly again, queuing new
     fronts). When the queue is empty, the pieces not reached are dropped.
     Contact pieces are flooded but never kept (G5a).
+G6a. **Components left whole.** A connected component of a unit's mesh (over all edges)
+    that keeps every piece, at none of whose intersections the other unit arrived, and with
+    no face in contact (G5a) with the other unit, is left as it was, unsplit: nothing of the other unit meets it, so its cuts are not an
+    edge of anything (a beam reaching across the scene box passes through the walls of
+    rooms far from its own; they are not chopped by it, as G5 alone would). Since such a
+    result is known in advance for the *passive* components (those whose box holds no
+    kernel point of the other unit, on the side with more faces) as long as the other unit
+    never arrives at one of their intersections, they are left out of the splitting and
+    the flood altogether; if the other unit does arrive at one, the pair is done again in
+    full. A faceton of a loose unit with faces in a passive and another component (its seed
+    is then a matter of distances) and pairs in contact (G5a) take no shortcut.
     Consequence: two meshes crossing once (an X) where both kernels' regions reach the
     crossing give an L (both trimmed), as two plain facetons would; a crossing only one
     side reaches is passed through. Only the connected components of a unit that some
@@ -167,8 +178,8 @@ from .transform import Pose, check_rotation
 
 BOX_SOURCE = ""
 
-# Passive components (_Graph ``near``, _flood): a speed-up that never changes a result;
-# False floods every piece (the tests compare both).
+# Passive faces (G6a, _passive_faces): a speed-up that never changes a result; False
+# splits and floods them like the others (the tests compare both).
 PASSIVE = True
 
 
@@ -589,8 +600,8 @@ def bound_group(root: Group, ground: float = 0.0, margin: float | None = None,
     ``ground`` and ``margin`` mean what they mean for plain facetons and apply to the whole
     tree. ``stats`` (optional dict) receives counters: groups bounded, unit pairs, pairs that
     intersected, intersections, fronts closed and open (of the pieces flooded one by one),
-    pieces decided as passive and pairs flooded again in full (``passive_pieces``,
-    ``passive_retries``, see :func:`_flood`), seconds spent in leaves (plain kernel) and in
+    faces left out as passive and pairs done again in full (``passive_faces``,
+    ``passive_retries``, G6a), seconds spent in leaves (plain kernel) and in
     group work, coplanar contacts (``contacts``: face pairs in contact, G5a), and the group
     work by stage (``stage_find_cuts``, ``stage_split`` (pieces, ends and breaks),
     ``stage_graph``, ``stage_flood`` (seeds and propagation), ``stage_rebuild``,
@@ -889,7 +900,9 @@ class _Pieces:
     """The pieces of one unit's faces after splitting along the cuts (G5)."""
 
     def __init__(self, ctx: _Context, U: _Unit, cuts: List[_Cut], side: int, other_owner, cut_src,
-                 subset: List[int], contact_lines=None):
+                 subset: List[int], contact_lines=None, skip=None, last=None):
+        """``skip``: faces left out of the pair (passive, G6a): their cuts are not applied;
+        ``last``: faces whose cuts are applied after all others'."""
         self.ctx, self.U = ctx, U
         self.subset = subset
         self.other_owner, self.cut_src = other_owner, cut_src
@@ -902,7 +915,13 @@ class _Pieces:
         self.box: List[tuple] = []  # per piece: (lo, hi) corners of its bounding box
         self.face_cuts: Dict[int, List[int]] = defaultdict(list)
         for k, c in enumerate(cuts):
-            self.face_cuts[c.fa if side == 0 else c.fb].append(k)
+            f = c.fa if side == 0 else c.fb
+            if skip is None or f not in skip:
+                self.face_cuts[f].append(k)
+        if last:
+            fc = self.face_cuts
+            self.face_cuts = defaultdict(list, [(f, ks) for f, ks in fc.items() if f not in last] +
+                                         [(f, ks) for f, ks in fc.items() if f in last])
         self.cuts = cuts
         self.side = side
         self._inw: Dict[int, list] = {}  # per piece: its edges' inward normals (_inward)
@@ -1330,9 +1349,74 @@ def _bound_pair(ctx: _Context, A: _Unit, B: _Unit, lines: list) -> bool:
         return False
     st["intersecting_pairs"] += 1
     st["intersections"] += len(cuts)
+    passive = _passive_faces(ctx, (A, B), cuts)
+    changed = _trim_pair(ctx, A, B, cuts, passive if PASSIVE else None, t1, passive)
+    if changed is None:  # the other unit arrived at a passive face's intersection
+        st["passive_retries"] += 1
+        changed = _trim_pair(ctx, A, B, cuts, None, time.perf_counter(), passive)
+    for c in cuts:
+        lines.append((c.x0, c.u))
+    return changed
+
+
+def _passive_faces(ctx: _Context, units, cuts):
+    """The *passive* faces of a pair (G6a), as (side, set of faces), or None.
+
+    The side with more faces in the touched components is looked at (the house, not the
+    beam). Its touched components whose bounding box (grown by ``merge``) holds no kernel
+    point of the other unit are passive, unless none or all are (the other unit then likely
+    reaches them anyway), or a faceton of that unit has faces both in a passive component
+    and in another touched one (then its seed is a matter of distances: no shortcut)."""
+    if cuts.contacts:
+        return None
+    comps, subsets = [], []
+    for side, U in enumerate(units):
+        comp = U.comp
+        hit = {comp[f] for f in cuts.face_arr[side].tolist()}
+        comps.append(hit)
+        subsets.append([fi for fi in range(len(U.faces)) if comp[fi] in hit])
+    big = 0 if len(subsets[0]) >= len(subsets[1]) else 1
+    U, subset = units[big], subsets[big]
+    comp = np.asarray(U.comp)
+    fs = np.asarray(subset, dtype=np.int64)
+    c = comp[fs]
+    order = np.argsort(c, kind="stable")
+    starts = np.flatnonzero(np.r_[True, c[order][1:] != c[order][:-1]])
+    roots = c[order][starts]
+    lo = np.minimum.reduceat(U.flo[fs[order]], starts, axis=0) - ctx.merge
+    hi = np.maximum.reduceat(U.fhi[fs[order]], starts, axis=0) + ctx.merge
+    kp = np.asarray(units[1 - big].kp, dtype=float)
+    inside = ((kp[None, :, :] >= lo[:, None, :]) & (kp[None, :, :] <= hi[:, None, :])).all(axis=2).any(axis=1)
+    if inside.all() or not inside.any():
+        return None
+    quiet = set(roots[~inside].tolist())
+    faces = {fi for fi in subset if U.comp[fi] in quiet}
+    if U.loose:
+        # every faceton is a kernel: a passive component is kept when one of its facetons
+        # has all its faces there (its seed is there); mixed facetons: no shortcut
+        where: Dict[int, set] = defaultdict(set)
+        for fi in subset:
+            c = U.comp[fi]
+            where[U.owner[fi]].add(c if c in quiet else -1)
+        if any(len(w) > 1 and (w - {-1}) for w in where.values()):
+            return None
+    return big, faces
+
+
+def _trim_pair(ctx: _Context, A: _Unit, B: _Unit, cuts, passive, t1, quiet=None):
+    """Split, flood and rebuild the two units of a pair (G5-G8, G6a). ``passive``: (side,
+    faces) left out of the work (:func:`_passive_faces`). Returns whether a unit changed,
+    or None when the other unit arrived at an intersection of a passive face (nothing is
+    changed then; the caller trims the pair again without passive faces).
+
+    ``quiet``: the passive faces when they are worked on all the same (``passive`` None):
+    they are split after the others, so that the other faces get the same vertices and
+    pieces, in the same order, as when they are left out (the shortcut changes no bit)."""
+    st = ctx.stats
     contacts = cuts.contacts
+    units = (A, B)
     sides = []
-    for side, U in ((0, A), (1, B)):
+    for side, U in enumerate(units):
         other = cuts.owners[1 - side]  # the partner faceton of each intersection
         # only the connected components that an intersection touches can change: the others
         # keep every face (they are seeded, G6), so they are left out of the work
@@ -1340,22 +1424,29 @@ def _bound_pair(ctx: _Context, A: _Unit, B: _Unit, lines: list) -> bool:
         hit = {comp[c.fa if side == 0 else c.fb] for c in cuts}
         hit.update(comp[fc[side]] for fc in contacts)
         subset = [fi for fi in range(len(U.faces)) if comp[fi] in hit]
+        last = None
+        if passive is not None and passive[0] == side:
+            subset = [fi for fi in subset if fi not in passive[1]]
+        elif quiet is not None and quiet[0] == side:
+            last = quiet[1]
+            subset = [fi for fi in subset if fi not in last] + [fi for fi in subset if fi in last]
         edges = None
         if contacts:  # the partner faces' edges, to split the faces in contact along (G5a)
-            P = B if side == 0 else A
+            P = units[1 - side]
             edges = defaultdict(list)
             for fc in contacts:
                 f = P.faces[fc[1 - side]]
                 name = ctx.names[P.owner[fc[1 - side]]]
                 edges[fc[side]].extend((P.V[a], P.V[b], name) for a, b in zip(f, f[1:] + f[:1]))
-        sides.append(_Pieces(ctx, U, cuts, side, other, [ctx.names[o] for o in other], subset, edges))
+        sides.append(_Pieces(ctx, U, cuts, side, other, [ctx.names[o] for o in other], subset, edges,
+                             skip=passive[1] if passive is not None and passive[0] == side else None,
+                             last=last))
     t2 = time.perf_counter()
-    # the components of the side with more pieces that hold a kernel point of the other
-    # unit are active; its others are decided without flooding them (_flood), or the pair
-    # is flooded in full (always, for a pair in contact)
-    big = (0 if len(sides[0].pieces) >= len(sides[1].pieces) else 1) if PASSIVE and not contacts else None
-    graphs = [_Graph(ctx, pc, near if s == big else None)
-              for s, pc, near in zip((0, 1), sides, (B.kp, A.kp))]
+    graphs = [_Graph(ctx, pc) for pc in sides]
+    if passive is not None:
+        big, faces = passive
+        fa = cuts.face_arr[big].tolist()
+        graphs[big].passive_cuts = frozenset(k for k, f in enumerate(fa) if f in faces)
     outer = _outer(ctx, A, B) if contacts else None
     touching = _contact_pieces(ctx, (A, B), sides, contacts, outer) if contacts else None
     if touching is not None:
@@ -1363,34 +1454,48 @@ def _bound_pair(ctx: _Context, A: _Unit, B: _Unit, lines: list) -> bool:
             _contact_graph(ctx, sides[u], graphs[u], touching[u], sides[1 - u].U, u == outer)
         st["contacts"] += len(contacts)
     t3 = time.perf_counter()
-    seeds = [_seeds(ctx, U, pc, gr) for U, pc, gr in zip((A, B), sides, graphs)]
+    seeds = [_seeds(ctx, U, pc, gr) for U, pc, gr in zip(units, sides, graphs)]
     if not _flood(ctx, [A, B], sides, graphs, cuts, seeds):
-        st["passive_retries"] += 1
-        t = time.perf_counter()
-        graphs = [gr if gr.active is None else _Graph(ctx, pc) for pc, gr in zip(sides, graphs)]
-        t3 += time.perf_counter() - t
-        for gr in graphs:
-            gr.reached = [False] * len(gr.reached)
-            gr.dist = [math.inf] * len(gr.dist)
-        _flood(ctx, [A, B], sides, graphs, cuts)  # seeds again: all exact now
+        st["stage_split"] += t2 - t1
+        st["stage_graph"] += t3 - t2
+        return None
+    if passive is not None:
+        st["passive_faces"] += len(passive[1])
     t4 = time.perf_counter()
     changed = False
-    for u, (U, pc, gr) in enumerate(zip((A, B), sides, graphs)):
+    for u, (U, pc, gr) in enumerate(zip(units, sides, graphs)):
         keep = gr.reached
         if touching is not None and touching[u]:
             keep = [r and pi not in touching[u] for pi, r in enumerate(keep)]
-        if all(keep) and len(pc.pieces) == len(pc.subset):
+        whole = _left_whole(U, pc, keep, cuts.face_arr[u].tolist(), graphs[1 - u].arrived,
+                            [fc[u] for fc in contacts])
+        if len(whole) == len(pc.subset):
             continue
         changed = True
-        _rebuild(U, pc, keep)
-    for c in cuts:
-        lines.append((c.x0, c.u))
+        _rebuild(U, pc, keep, whole)
     t5 = time.perf_counter()
     st["stage_split"] += t2 - t1
     st["stage_graph"] += t3 - t2
     st["stage_flood"] += t4 - t3
     st["stage_rebuild"] += t5 - t4
     return changed
+
+
+def _left_whole(U: _Unit, pc: _Pieces, keep, cut_faces, arrived, contact_faces=()) -> set:
+    """The faces of the touched components that keep every piece, at none of whose
+    intersections the other unit arrived and none of whose faces is in contact with the
+    other unit (G6a): they are left as they were, unsplit."""
+    comp = U.comp
+    full: Dict[int, bool] = {}
+    for pi, p in enumerate(pc.pieces):
+        c = comp[p[3]]
+        full[c] = full.get(c, True) and keep[pi]
+    for k, f in enumerate(cut_faces):
+        if k in arrived:
+            full[comp[f]] = False
+    for f in contact_faces:  # the partner's coplanar face ends on the split lines
+        full[comp[f]] = False
+    return {fi for fi in pc.subset if full.get(comp[fi], True)}
 
 
 def _contact_pieces(ctx: _Context, units, sides, contacts, outer: int):
@@ -1590,18 +1695,14 @@ class _Graph:
     ``touch[p]``: the intersections piece p touches (for arriving). ``comp[p]``: connected
     component over all edges (computed when asked).
 
-    ``near`` (optional): the other unit's kernel points. Then only the connected components
-    (over all edges) whose bounding box holds one of them, grown by ``merge``, are *active*
-    (all are when none holds one: the other unit then likely reaches them anyway):
-    contacts, barriers and adjacency are computed for their pieces alone; ``active`` (per
-    piece, or None when all are) and ``passive_cuts`` (the intersections on a face with a
-    passive piece) say which. :func:`_flood` shows that the result is unchanged (or rebuilds
-    the graph without ``near``)."""
+    ``passive_cuts``: the intersections on the unit's passive faces (G6a, set by the
+    caller), where the other unit must not arrive; ``arrived``: the intersections the unit
+    arrived at (set by :func:`_flood`)."""
 
-    def __init__(self, ctx: _Context, pc: _Pieces, near=None):
+    def __init__(self, ctx: _Context, pc: _Pieces):
         self.ctx = ctx
-        self.active = None
         self.passive_cuts = frozenset()
+        self.arrived = set()
         V = pc.V
         self.V = V
         pieces = pc.pieces
@@ -1656,63 +1757,20 @@ class _Graph:
         keep = p != q
         ex, p, q = ex[keep], p[keep], q[keep]
         self._pairs = (p, q)
-        sel = None  # the active pieces (None: all)
-        if near is not None and cuts:
-            # components (over all edges) and their boxes, from the boxes of their pieces'
-            # faces (a piece lies in its face; the box only predicts)
-            comp = _components(npieces, p, q)
-            self._comp = comp.tolist()
-            by = np.argsort(comp, kind="stable")
-            sc = comp[by]
-            cst = np.flatnonzero(np.r_[True, sc[1:] != sc[:-1]])
-            roots = sc[cst]
-            fb = fo[by]
-            clo = np.minimum.reduceat(pc.U.flo[fb], cst, axis=0)
-            chi = np.maximum.reduceat(pc.U.fhi[fb], cst, axis=0)
-            kp = np.asarray(near, dtype=float)
-            inside = ((kp[None, :, :] >= clo[:, None, :] - merge) &
-                      (kp[None, :, :] <= chi[:, None, :] + merge)).all(axis=2).any(axis=1)
-            if inside.any() and not inside.all():
-                act_c = np.zeros(npieces, dtype=bool)
-                act_c[roots[inside]] = True
-                active = act_c[comp]
-                self.active = active
-                side = pc.side
-                pf = set(fo[~active].tolist())
-                self.passive_cuts = frozenset(k for k, c in enumerate(cuts)
-                                              if (c.fa if side == 0 else c.fb) in pf)
-                sel = np.flatnonzero(active)
-                keep = active[p]
-                ex, p, q = ex[keep], p[keep], q[keep]
-        # cut label of every edge (-1: none; -2: an edge of a passive piece, left out)
-        # and the pieces' centroids, summed vertex by vertex in order as _centroid does
-        # (add.accumulate is sequential along its axis; + 0.0 as Python's sum, which starts
-        # from 0); for the active pieces only when some are passive (see centroid())
-        if sel is None:
-            lk = np.array([l[1] if l[0] == "k" else -1 for l in chain.from_iterable([p[1] for p in pieces])],
-                          dtype=np.int64)
-            rows_c = np.arange(npieces)
-        else:
-            lk = np.full(E, -2, dtype=np.int64)
-            lk[np.flatnonzero(active[epi])] = [l[1] if l[0] == "k" else -1 for l in
-                                               chain.from_iterable([pieces[i][1] for i in sel.tolist()])]
-            rows_c = sel
+        # cut label of every edge (-1: none) and the pieces' centroids, summed vertex by
+        # vertex in order as _centroid does (add.accumulate is sequential along its axis;
+        # + 0.0 as Python's sum, which starts from 0)
+        lk = np.array([l[1] if l[0] == "k" else -1 for l in chain.from_iterable([p[1] for p in pieces])],
+                      dtype=np.int64)
+        rows_c = np.arange(npieces)
         Ls = L[rows_c]
         if len(rows_c):
             idx = starts[rows_c][:, None] + np.minimum(np.arange(int(Ls.max()))[None, :], (Ls - 1)[:, None])
             acc = np.add.accumulate(Vn[ea[idx]], axis=1)[np.arange(len(rows_c)), Ls - 1] + 0.0
         else:
             acc = np.zeros((0, 3))
-        if sel is None:
-            C = acc / L[:, None]
-            self.cent = C.tolist()  # per piece: centroid [x, y, z] (for the seeds)
-        else:
-            C = np.zeros((npieces, 3))
-            C[sel] = acc / Ls[:, None]
-            cent = [None] * npieces
-            for i, c in zip(sel.tolist(), C[sel].tolist()):
-                cent[i] = c
-            self.cent = cent
+        C = acc / L[:, None]
+        self.cent = C.tolist()  # per piece: centroid [x, y, z] (for the seeds)
         self._pieces = pieces
         if cuts:
             UT, T0, T1 = cuts.ut_arr, cuts.t0_arr, cuts.t1_arr
@@ -1849,11 +1907,8 @@ class _Graph:
             adj[qq].append((pp, bar, mid, w2, w1, m))
 
     def centroid(self, pi):
-        """The centroid of piece ``pi`` (the same bits as the arrays above give)."""
-        c = self.cent[pi]
-        if c is None:
-            c = self.cent[pi] = list(_centroid([self.V[i] for i in self._pieces[pi][0]]))
-        return c
+        """The centroid of piece ``pi`` (the same bits as _centroid gives)."""
+        return self.cent[pi]
 
     @property
     def comp(self) -> List[int]:
@@ -1891,11 +1946,7 @@ def _point_poly_dist(p, pts, n, inward=None) -> float:
 
 
 def _seeds(ctx: _Context, U: _Unit, pc: _Pieces, gr: _Graph):
-    """Seed pieces of a unit with their starting distances (G6, G7).
-
-    When ``gr`` has passive pieces, a seed whose candidates all lie in one passive component
-    is given as (0.0, its first candidate): :func:`_flood` only asks which component holds
-    it, and a full flood computes the seeds again."""
+    """Seed pieces of a unit with their starting distances (G6, G7)."""
     by_owner: Dict[int, List[int]] = defaultdict(list)
     owner = U.owner
     for pi, p in enumerate(pc.pieces):
@@ -1929,27 +1980,10 @@ def _seeds(ctx: _Context, U: _Unit, pc: _Pieces, gr: _Graph):
                 return pi
         return min(cand, key=lambda pi: (dist(p, pi, n), pi))
 
-    act = gr.active
-    gcomp = gr.comp if act is not None else None
-
-    def passive(cand):
-        """True when the candidates all lie in one passive component."""
-        c0 = cand[0]
-        if act[c0]:
-            return False
-        k = gcomp[c0]
-        for pi in cand:
-            if gcomp[pi] != k:
-                return False
-        return True
-
     seeds = []
     for f in U.kernels:
         cand = by_owner.get(f)
         if cand:
-            if act is not None and passive(cand):
-                seeds.append((0.0, cand[0]))
-                continue
             pi = piece_of(f, cand)
             seeds.append((_norm(_sub(ctx.Pt[f], gr.centroid(pi))), pi))
     if not U.loose:
@@ -1964,9 +1998,6 @@ def _seeds(ctx: _Context, U: _Unit, pc: _Pieces, gr: _Graph):
             f = min(comps[comp], key=lambda o: (int(round(float(np.linalg.norm(ctx.P[o] - kp)) / ctx.quantum)),
                                                int(ctx.rank[o])))
             cand = [q for q in by_owner[f] if gr.comp[q] == comp]
-            if act is not None and passive(cand):
-                seeds.append((0.0, cand[0]))
-                continue
             pi = piece_of(f, cand)
             p = tuple(ctx.P[f].tolist())
             seeds.append((float(np.linalg.norm(ctx.P[f] - kp)) + _norm(_sub(p, gr.centroid(pi))), pi))
@@ -1979,19 +2010,10 @@ class _Passive(Exception):
 
 def _flood(ctx: _Context, units, sides, graphs, cuts, seeds=None) -> bool:
     """The propagation of G6: instantaneous floods inside barrier-bounded regions, fronts
-    at barriers taken in order of geodesic distance. Returns False, with nothing decided,
-    when a graph with passive pieces (:class:`_Graph` ``near``) cannot be used.
-
-    Passive components are not flooded piece by piece. Their result is known without it,
-    as long as the other unit never arrives at an intersection of theirs: a piece touches
-    only intersections of its own face, so the other unit's fronts are then never closed or
-    left open because of a passive piece, and the passive component's own fronts are all
-    open (the other unit is never there), so its flood goes over every edge: it keeps
-    exactly its connected components (over all edges) that hold a seed. Nothing else
-    depends on it (its fronts only flood itself), so the active pieces are flooded as
-    before. As soon as the other unit arrives at a passive intersection, False is returned
-    and the caller floods again with full graphs. (The front counters in ``ctx.stats`` count the
-    fronts of the active pieces.)"""
+    at barriers taken in order of geodesic distance. The intersections each unit arrived
+    at are left in ``graphs[u].arrived``. Returns False, with nothing decided, when a unit
+    arrives at an intersection of the other unit's passive faces (``passive_cuts``, G6a):
+    those faces were left out of the work on the promise that it never would."""
     if seeds is None:
         seeds = [_seeds(ctx, units[u], sides[u], graphs[u]) for u in (0, 1)]
     arrived = [set(), set()]
@@ -2032,8 +2054,7 @@ def _flood(ctx: _Context, units, sides, graphs, cuts, seeds=None) -> bool:
 
     try:
         for u in (0, 1):
-            act = graphs[u].active
-            flood(u, seeds[u] if act is None else [x for x in seeds[u] if act[x[1]]])
+            flood(u, seeds[u])
         while fronts:
             key, qj, bar, dm, mid, w2 = heapq.heappop(fronts)
             u = key[3]
@@ -2048,28 +2069,18 @@ def _flood(ctx: _Context, units, sides, graphs, cuts, seeds=None) -> bool:
     except _Passive:
         return False
     for u in (0, 1):
-        gr = graphs[u]
-        act = gr.active
-        if act is None:
-            continue
-        comp = gr.comp
-        held = {comp[pi] for _, pi in seeds[u] if not act[pi]}
-        reached = gr.reached
-        passive = np.flatnonzero(~act).tolist()
-        ctx.stats["passive_pieces"] += len(passive)
-        for pi in passive:
-            if comp[pi] in held:
-                reached[pi] = True
+        graphs[u].arrived = arrived[u]
     ctx.stats["closed_fronts"] += closed
     ctx.stats["open_fronts"] += opened
     return True
 
 
-def _rebuild(U: _Unit, pc: _Pieces, keep):
-    """The unit's new mesh: the faces left out of the pair (untouched components) and the
-    pieces reached by the propagation. Vertex ids stay (new vertices were appended), so the
-    untouched faces are reused as they are; unused vertices are left to the assembly."""
-    inside = set(pc.subset)
+def _rebuild(U: _Unit, pc: _Pieces, keep, whole=frozenset()):
+    """The unit's new mesh: the faces left out of the pair (untouched components, passive
+    faces, and the faces ``whole`` left as they were, G6a) and the pieces reached by the
+    propagation. Vertex ids stay (new vertices were appended), so the untouched faces are
+    reused as they are; unused vertices are left to the assembly."""
+    inside = set(pc.subset) - set(whole)
     rest = [fi for fi in range(len(U.faces)) if fi not in inside]
     faces = [U.faces[fi] for fi in rest]
     owner = [U.owner[fi] for fi in rest]
@@ -2078,7 +2089,7 @@ def _rebuild(U: _Unit, pc: _Pieces, keep):
     hi = [U.fhi[rest]] if rest else []
     plo, phi = [], []
     for pi, (ids, labs, srcs, fi) in enumerate(pc.pieces):
-        if keep[pi]:
+        if keep[pi] and fi in inside:
             faces.append(ids)
             owner.append(U.owner[fi])
             src.append(list(srcs))

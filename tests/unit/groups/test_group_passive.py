@@ -1,12 +1,13 @@
-"""Passive components (groups.PASSIVE) change no result.
+"""Passive faces (groups.PASSIVE, G6a) change no result.
 
-In a pair of units, the components of the side with more pieces that hold no kernel point of
-the other unit are *passive*: they get no contacts, barriers or adjacency and are not flooded;
-they keep their connected components that hold a seed, which is what the flood gives them
-as long as the other unit never arrives at one of their intersections. When it does, the
-pair is flooded again in full. Both outcomes occur below (the benchmark uses the shortcut in
-every pair; random trees also fall back), and every mesh must equal, bit for bit, the mesh of
-the plain flood of every piece (``PASSIVE = False``).
+In a pair of units, the touched components of the side with more faces whose box holds no
+kernel point of the other unit are *passive*: they are left out of the splitting and the
+flood, and kept as they are, which is what splitting and flooding them gives (G6a: a
+component that keeps every piece and that the other unit never reaches is left whole) as
+long as the other unit never arrives at one of their intersections. When it does, the pair
+is done again in full. Both outcomes occur below (the benchmark uses the shortcut in every
+pair; random trees also fall back), and every mesh must equal, bit for bit, the mesh of
+the plain way of splitting and flooding every face (``PASSIVE = False``).
 """
 
 import os
@@ -69,7 +70,7 @@ def _both(tree, monkeypatch):
         m.setattr(G, "PASSIVE", False)
         full_stats = {}
         full = bound(tree, stats=full_stats)
-    assert "passive_pieces" not in full_stats and "passive_retries" not in full_stats
+    assert "passive_faces" not in full_stats and "passive_retries" not in full_stats
     _same(fast, full)
     return stats
 
@@ -77,7 +78,7 @@ def _both(tree, monkeypatch):
 def test_benchmark_passive_equals_full(monkeypatch):
     plain, groups = bench_groups.scene()
     stats = _both(Group("house", tuple(plain) + tuple(groups)), monkeypatch)
-    assert stats["passive_pieces"] > 0
+    assert stats["passive_faces"] > 0
 
 
 def test_random_trees_passive_equals_full(monkeypatch):
@@ -85,6 +86,6 @@ def test_random_trees_passive_equals_full(monkeypatch):
     for k in range(80):
         tree = _tree(random.Random(7000 + k))
         stats = _both(Group("root", tree.children), monkeypatch)
-        used += stats.get("passive_pieces", 0) > 0
+        used += stats.get("passive_faces", 0) > 0
         retried += stats.get("passive_retries", 0) > 0
     assert used > 0 and retried > 0  # both outcomes were exercised

@@ -1,7 +1,11 @@
 """The benchmark scene (bench/bench_groups.py) gives the mesh it gave before the speed work.
 
 The group code was optimised without changing any result; this pins the benchmark's mesh
-by a hash taken before the optimisation. The hash is of the mesh's geometry and topology,
+by a hash taken before the optimisation. One change of semantics since, G6a (components
+left whole: a house's rooms far from a beam are no longer chopped by its far-reaching
+planes), gave 356 faces instead of 368 for the same surface: every owner's area (to 1 mm2)
+and every shell (closedness, volume) are what they were, pinned by a second hash taken
+before that change. The hash is of the mesh's geometry and topology,
 not of its numbering: vertices rounded to 1e-6 mm and listed in sorted order, each face as
 (owner, its vertices from the lowest one, in winding order, with its edge sources), faces
 sorted, the box faces, the empty facetons, and the shells as sets of those faces with
@@ -26,8 +30,10 @@ sys.path.insert(0, os.path.join(ROOT, "bench"))
 import bench_groups  # noqa: E402
 
 EXPECTED = {
-    "faces": 368,
-    "sha256": "74e1a849af63585499830b8485325d119b4a3734dc36e43a452c4372ce7f4484",
+    "faces": 356,  # 368 before G6a
+    "sha256": "8742bf47161a87b83aef53dbacd1cd80047f64c0bb3ee376051fb997074d37fc",
+    # owners' areas and shells, unchanged since before G6a
+    "surface": "6b07a032940c3224aeb5ca5a7869d39f0f84db9a95aaf7507f467fec021aff21",
 }
 
 
@@ -63,3 +69,14 @@ def test_benchmark_mesh_is_unchanged():
     faces, digest = signature(bench_mesh())
     assert faces == EXPECTED["faces"]
     assert digest == EXPECTED["sha256"]
+
+
+def surface(mesh):
+    area = {k: round(v, 0) for k, v in sorted(mesh.area_by_owner().items())}
+    shells = sorted([bool(s.closed), None if s.volume is None else round(float(s.volume), -3)]
+                    for s in mesh.shells)
+    return hashlib.sha256(json.dumps([area, shells]).encode()).hexdigest()
+
+
+def test_benchmark_surface_is_unchanged():
+    assert surface(bench_mesh()) == EXPECTED["surface"]

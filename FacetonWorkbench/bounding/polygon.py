@@ -18,7 +18,10 @@ GROUND = -2
 
 
 def signed(poly, nx, ny, nz, d, side=1.0):
-    return [side * (v[0] * nx + v[1] * ny + v[2] * nz - d) for v in poly]
+    # (vertices unpacked, not indexed: twice as fast in CPython; 1.0 * x is x, bit for bit)
+    if side == 1.0:
+        return [x * nx + y * ny + z * nz - d for x, y, z in poly]
+    return [side * (x * nx + y * ny + z * nz - d) for x, y, z in poly]
 
 
 def chord(poly, s, ux, uy, uz, eps):
@@ -216,10 +219,10 @@ def radius(poly, p):
     """Largest distance from ``p`` to a vertex: the polygon lies in the ball of this radius."""
     best = 0.0
     px, py, pz = p
-    for v in poly:
-        dx = v[0] - px
-        dy = v[1] - py
-        dz = v[2] - pz
+    for x, y, z in poly:
+        dx = x - px
+        dy = y - py
+        dz = z - pz
         r = dx * dx + dy * dy + dz * dz
         if r > best:
             best = r

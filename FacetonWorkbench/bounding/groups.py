@@ -991,7 +991,7 @@ class _Pieces:
         ``eps``). The new edges are labelled ``("c", j)``: ordinary edges."""
         eps = self.ctx.eps
         m = self.ctx.merge
-        V, box, pieces, inw = self.V, self.box, self.pieces, self._inw
+        V, pieces, inw = self.V, self.pieces, self._inw
         inward, split = self.U.inward, self._split
         known = None
         for P, Q, src in lines:
@@ -1030,14 +1030,20 @@ class _Pieces:
                 pos, neg = split(ids, labs, srcs, sd, n, d, kv, src)
                 pos[1][:] = [lab if x == ("k", kv) else x for x in pos[1]]
                 neg[1][:] = [lab if x == ("k", kv) else x for x in neg[1]]
-                pieces[pi] = [pos[0], pos[1], pos[2], fi]
-                del inw[pi]
-                box[pi] = _bbox([V[i] for i in pos[0]])
-                out.append(pi)
-                pieces.append([neg[0], neg[1], neg[2], fi])
-                box.append(_bbox([V[i] for i in neg[0]]))
-                out.append(len(pieces) - 1)
+                self._replace(pi, fi, pos, neg, out)
             self.by_face[fi] = out
+
+    def _replace(self, pi, fi, pos, neg, out):
+        """Piece ``pi`` of face ``fi`` becomes its two sides (:meth:`_split`): ``pos`` in its
+        place, ``neg`` appended; both go to ``out`` (the face's pieces, in order)."""
+        V, box, pieces = self.V, self.box, self.pieces
+        pieces[pi] = [pos[0], pos[1], pos[2], fi]
+        del self._inw[pi]
+        box[pi] = _bbox([V[i] for i in pos[0]])
+        out.append(pi)
+        pieces.append([neg[0], neg[1], neg[2], fi])
+        box.append(_bbox([V[i] for i in neg[0]]))
+        out.append(len(pieces) - 1)
 
     def vertex_array(self) -> np.ndarray:
         """``V`` as an array: the unit's array and the vertices made since (same values)."""
@@ -1098,13 +1104,7 @@ class _Pieces:
                     out.append(pi)
                     continue
                 pos, neg = split(ids, labs, srcs, s, n, d, k, cut_src[k])
-                pieces[pi] = [pos[0], pos[1], pos[2], fi]
-                del inw[pi]
-                box[pi] = _bbox([V[i] for i in pos[0]])
-                out.append(pi)
-                pieces.append([neg[0], neg[1], neg[2], fi])
-                box.append(_bbox([V[i] for i in neg[0]]))
-                out.append(len(pieces) - 1)
+                self._replace(pi, fi, pos, neg, out)
             by_face[fi] = out
 
     def _vertex(self, lab, k, a, b, sa, sb, n, d):

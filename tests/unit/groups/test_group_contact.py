@@ -23,25 +23,11 @@ from FacetonWorkbench.bounding.presets import cylinder, dual, quad_pillar, tripl
 from FacetonWorkbench.bounding.transform import Pose
 
 from group_checks import check_group_mesh, signature
+from scenes import box
 
 SX, SY, SZ = 4000.0, 5000.0, 3000.0
 ROOM_VOLUME = SX * SY * SZ
 PILLAR_VOLUME = 300.0 * 300.0 * SZ
-
-
-def box(name, lo, hi):
-    """Six facetons at the centres of the faces of a box, outward normals."""
-    lo, hi = np.asarray(lo, float), np.asarray(hi, float)
-    c = (lo + hi) / 2
-    out = []
-    for axis in range(3):
-        for sign, val in ((-1, lo[axis]), (1, hi[axis])):
-            p = c.copy()
-            p[axis] = val
-            n = np.zeros(3)
-            n[axis] = sign
-            out.append(Faceton(f"{name}{'xyz'[axis]}{'-+'[sign > 0]}", tuple(p), tuple(n)))
-    return out
 
 
 ROOM = box("r", (0, 0, 0), (SX, SY, SZ))

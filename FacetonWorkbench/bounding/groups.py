@@ -42,8 +42,12 @@ G5. **Pair of meshes: segmentation.** Every face of one unit is intersected with
     ordinary edge (a vertex is put at every end of ``S`` on the cut edges, so an edge lies
     within one ``S`` or outside all). Cuts of one face by one plane (several faces of the
     partner faceton, or coplanar facetons such as the ceilings of a row of rooms) make one
-    line, and a barrier on it belongs to all of its intersections. Parallel faces of two
-    units do not intersect; coplanar ones that overlap are in *contact* (G5a).
+    line, and a barrier on it belongs to all of its intersections. A face's cuts are made
+    in a fixed geometric order (by the midpoint of S), except that on the side opposite
+    passive components (G6a) the cuts with their faces come after the others, unless one
+    of the others lies on the same plane (one line, one group): a beam's faces are split by
+    the walls of its own room first, then by those of rooms it passes far away. Parallel
+    faces of two units do not intersect; coplanar ones that overlap are in *contact* (G5a).
 G5a. **Coplanar contact.** Two faces of the two units on one plane (normals parallel, either
     way; offsets within ``merge``) whose polygons overlap over more than a sliver (area
     above ``merge`` times perimeter) are in contact. After the splitting of G5, each face
@@ -120,8 +124,11 @@ G6a. **Components left whole.** A connected component of a unit's mesh (over all
     kernel point of the other unit, on the side with more faces) as long as the other unit
     never arrives at one of their intersections, they are left out of the splitting and
     the flood altogether; if the other unit does arrive at one, the pair is done again in
-    full. A faceton of a loose unit with faces in a passive and another component (its seed
-    is then a matter of distances) and pairs in contact (G5a) take no shortcut.
+    full. Their cuts, last on the other side (G5), are left out there too: they could only
+    split pieces that the flood drops, unless a plane of theirs comes within ``merge`` of a
+    piece that it keeps, which is checked after the flood (then the pair is done again in
+    full). A faceton of a loose unit with faces in a passive and another component (its
+    seed is then a matter of distances) and pairs in contact (G5a) take no shortcut.
     Consequence: two meshes crossing once (an X) where both kernels' regions reach the
     crossing give an L (both trimmed), as two plain facetons would; a crossing only one
     side reaches is passed through. Only the connected components of a unit that some
@@ -535,6 +542,13 @@ class _Unit:
             w = self._inw_cache[key] = _inward(pts, n)
         return w
 
+    def forget_new(self):
+        """Drop the kept inward normals of polygons with vertices the unit does not have:
+        made by a trimming that was given up (:func:`_trim_pair` returning None), whose
+        vertex ids the next try gives to other vertices."""
+        nv = len(self.V)
+        self._inw_cache = {k: w for k, w in self._inw_cache.items() if max(k[1]) < nv}
+
     def box_lists(self):
         """Per-face bounding boxes as lists of tuples (lo, hi), computed once per mesh."""
         if self._boxl is None:
@@ -900,9 +914,13 @@ class _Pieces:
     """The pieces of one unit's faces after splitting along the cuts (G5)."""
 
     def __init__(self, ctx: _Context, U: _Unit, cuts: List[_Cut], side: int, other_owner, cut_src,
-                 subset: List[int], contact_lines=None, skip=None, last=None):
+                 subset: List[int], contact_lines=None, skip=None, last=None, late=None,
+                 drop_late=False):
         """``skip``: faces left out of the pair (passive, G6a): their cuts are not applied;
-        ``last``: faces whose cuts are applied after all others'."""
+        ``last``: faces whose cuts are applied after all others'; ``late``: cuts (on the
+        other unit's passive faces) applied to a face after its other cuts, unless one of
+        those lies on the same plane (one line, one group); with ``drop_late`` they are
+        not applied at all, and listed in ``dropped`` as (face, cut)."""
         self.ctx, self.U = ctx, U
         self.subset = subset
         self.other_owner, self.cut_src = other_owner, cut_src
@@ -951,8 +969,28 @@ class _Pieces:
         owner = U.owner
         ckey = [c.key for c in cuts].__getitem__
         Nt = ctx.Nt  # the owners' normals as tuples (N.tolist() rows)
-        for fi, ks in self.face_cuts.items():
-            ks.sort(key=ckey)
+        self.dropped: List[tuple] = []
+        if late:
+            pk = self.pk
+            for fi, ks in self.face_cuts.items():
+                early = {pk[k] for k in ks if k not in late}
+                tail = [k for k in ks if k in late and pk[k] not in early]
+                if tail:
+                    head = [k for k in ks if not (k in late and pk[k] not in early)]
+                    head.sort(key=ckey)
+                    tail.sort(key=ckey)
+                    if drop_late:
+                        ks[:] = head
+                        self.dropped.extend((fi, k) for k in tail)
+                    else:
+                        ks[:] = head + tail
+                else:
+                    ks.sort(key=ckey)
+        for fi, ks in list(self.face_cuts.items()):
+            if not ks:
+                continue
+            if not late:
+                ks.sort(key=ckey)
             fn = Nt[owner[fi]]
             self._apply(fi, ks, by_face, fn)
             groups: Dict[int, List[int]] = defaultdict(list)
@@ -1353,6 +1391,8 @@ def _bound_pair(ctx: _Context, A: _Unit, B: _Unit, lines: list) -> bool:
     changed = _trim_pair(ctx, A, B, cuts, passive if PASSIVE else None, t1, passive)
     if changed is None:  # the other unit arrived at a passive face's intersection
         st["passive_retries"] += 1
+        A.forget_new()
+        B.forget_new()
         changed = _trim_pair(ctx, A, B, cuts, None, time.perf_counter(), passive)
     for c in cuts:
         lines.append((c.x0, c.u))
@@ -1415,6 +1455,13 @@ def _trim_pair(ctx: _Context, A: _Unit, B: _Unit, cuts, passive, t1, quiet=None)
     st = ctx.stats
     contacts = cuts.contacts
     units = (A, B)
+    # the cuts on the passive faces split the other side's faces last (G5), and are left
+    # out there too when the passive faces are
+    info = passive if passive is not None else quiet
+    late = None
+    if info is not None:
+        fa = cuts.face_arr[info[0]].tolist()
+        late = frozenset(k for k, f in enumerate(fa) if f in info[1])
     sides = []
     for side, U in enumerate(units):
         other = cuts.owners[1 - side]  # the partner faceton of each intersection
@@ -1438,15 +1485,15 @@ def _trim_pair(ctx: _Context, A: _Unit, B: _Unit, cuts, passive, t1, quiet=None)
                 f = P.faces[fc[1 - side]]
                 name = ctx.names[P.owner[fc[1 - side]]]
                 edges[fc[side]].extend((P.V[a], P.V[b], name) for a, b in zip(f, f[1:] + f[:1]))
+        small = info is not None and info[0] != side
         sides.append(_Pieces(ctx, U, cuts, side, other, [ctx.names[o] for o in other], subset, edges,
                              skip=passive[1] if passive is not None and passive[0] == side else None,
-                             last=last))
+                             last=last, late=late if small else None,
+                             drop_late=small and passive is not None))
     t2 = time.perf_counter()
     graphs = [_Graph(ctx, pc) for pc in sides]
     if passive is not None:
-        big, faces = passive
-        fa = cuts.face_arr[big].tolist()
-        graphs[big].passive_cuts = frozenset(k for k, f in enumerate(fa) if f in faces)
+        graphs[passive[0]].passive_cuts = late
     outer = _outer(ctx, A, B) if contacts else None
     touching = _contact_pieces(ctx, (A, B), sides, contacts, outer) if contacts else None
     if touching is not None:
@@ -1455,7 +1502,8 @@ def _trim_pair(ctx: _Context, A: _Unit, B: _Unit, cuts, passive, t1, quiet=None)
         st["contacts"] += len(contacts)
     t3 = time.perf_counter()
     seeds = [_seeds(ctx, U, pc, gr) for U, pc, gr in zip(units, sides, graphs)]
-    if not _flood(ctx, [A, B], sides, graphs, cuts, seeds):
+    if not _flood(ctx, [A, B], sides, graphs, cuts, seeds) or (
+            passive is not None and _late_meet_kept(ctx, sides[1 - passive[0]], graphs[1 - passive[0]])):
         st["stage_split"] += t2 - t1
         st["stage_graph"] += t3 - t2
         return None
@@ -1479,6 +1527,27 @@ def _trim_pair(ctx: _Context, A: _Unit, B: _Unit, cuts, passive, t1, quiet=None)
     st["stage_flood"] += t4 - t3
     st["stage_rebuild"] += t5 - t4
     return changed
+
+
+def _late_meet_kept(ctx: _Context, pc: "_Pieces", gr: "_Graph") -> bool:
+    """True when the plane of a cut left out of the splitting (``pc.dropped``: the late cuts,
+    on the other unit's passive faces) comes within ``merge`` of a piece of its face that
+    the flood kept: splitting last by it would then have changed a kept piece, so the pair
+    is done again in full. Otherwise it would only have split pieces that are dropped."""
+    if not pc.dropped:
+        return False
+    merge = ctx.merge
+    reached, pieces, V = gr.reached, pc.pieces, pc.V
+    for fi, k in pc.dropped:
+        n0, n1, n2 = pc.cn[k]
+        d = pc.cd[k]
+        for pi in pc.by_face[fi]:
+            if not reached[pi]:
+                continue
+            s = [V[i][0] * n0 + V[i][1] * n1 + V[i][2] * n2 - d for i in pieces[pi][0]]
+            if min(s) <= merge and max(s) >= -merge:
+                return True
+    return False
 
 
 def _left_whole(U: _Unit, pc: _Pieces, keep, cut_faces, arrived, contact_faces=()) -> set:

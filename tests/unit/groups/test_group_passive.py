@@ -89,3 +89,13 @@ def test_random_trees_passive_equals_full(monkeypatch):
         used += stats.get("passive_faces", 0) > 0
         retried += stats.get("passive_retries", 0) > 0
     assert used > 0 and retried > 0  # both outcomes were exercised
+
+
+def test_a_given_up_shortcut_leaves_no_trace(monkeypatch):
+    """Trees where the shortcut is tried, given up and the pair done again in full: the
+    try must leave nothing behind in the units (it once left the inward normals of its
+    pieces cached under vertex ids that the second try gives to other vertices)."""
+    for seed in (200315, 200345, 100303, 100631):
+        tree = _tree(random.Random(seed))
+        stats = _both(Group("root", tree.children), monkeypatch)
+        assert stats.get("passive_retries", 0) > 0

@@ -1027,10 +1027,8 @@ class _Pieces:
         through a piece: so that the overlap is made of whole pieces even where the
         partner's edge is not a cut (a seam of the partner, or planes apart by more than
         ``eps``). The new edges are labelled ``("c", j)``: ordinary edges."""
-        eps = self.ctx.eps
         m = self.ctx.merge
-        V, pieces, inw = self.V, self.pieces, self._inw
-        inward, split = self.U.inward, self._split
+        pieces, split = self.pieces, self._split
         known = None
         for P, Q, src in lines:
             w = _cross(fn, _sub(Q, P))
@@ -1053,23 +1051,35 @@ class _Pieces:
             lab = ("c", kv)
             out = []
             for pi in self.by_face[fi]:
+                sd = self._entered(pi, n[0], n[1], n[2], d, P, Q, fn)
+                if sd is None:
+                    out.append(pi)
+                    continue
                 ids, labs, srcs, _ = pieces[pi]
-                pts = [V[i] for i in ids]
-                sd = [v[0] * n[0] + v[1] * n[1] + v[2] * n[2] - d for v in pts]
-                if max(sd) <= eps or min(sd) >= -eps:
-                    out.append(pi)
-                    continue
-                wi = inw.get(pi)
-                if wi is None:
-                    wi = inw[pi] = inward(ids, pts, fn)
-                if not _enters_inward(wi, P, Q, m):
-                    out.append(pi)
-                    continue
                 pos, neg = split(ids, labs, srcs, sd, n, d, kv, src)
                 pos[1][:] = [lab if x == ("k", kv) else x for x in pos[1]]
                 neg[1][:] = [lab if x == ("k", kv) else x for x in neg[1]]
                 self._replace(pi, fi, pos, neg, out)
             self.by_face[fi] = out
+
+    def _entered(self, pi, n0, n1, n2, d, A, B, fn):
+        """Piece ``pi``'s signed vertex distances to the plane ``n . x = d`` when the plane
+        cuts it (vertices beyond ``eps`` on both sides) and the segment AB runs through its
+        interior (:func:`_enters_inward`); else None."""
+        ids = self.pieces[pi][0]
+        V = self.V
+        pts = [V[i] for i in ids]
+        s = [v[0] * n0 + v[1] * n1 + v[2] * n2 - d for v in pts]
+        eps = self.ctx.eps
+        if max(s) <= eps or min(s) >= -eps:
+            return None
+        inw = self._inw
+        w = inw.get(pi)
+        if w is None:
+            w = inw[pi] = self.U.inward(ids, pts, fn)
+        if not _enters_inward(w, A, B, self.ctx.merge):
+            return None
+        return s
 
     def _replace(self, pi, fi, pos, neg, out):
         """Piece ``pi`` of face ``fi`` becomes its two sides (:meth:`_split`): ``pos`` in its
@@ -1099,12 +1109,9 @@ class _Pieces:
 
         One call per face (not per cut): the loop invariants are looked up once, and a
         piece is skipped as soon as its box misses S or lies on one side of the plane."""
-        eps = self.ctx.eps
-        m = self.ctx.merge
-        half = 0.5 * eps
+        half = 0.5 * self.ctx.eps
         cuts, cn, cd, slo, shi, cut_src = self.cuts, self.cn, self.cd, self.slo, self.shi, self.cut_src
-        V, box, pieces, inw = self.V, self.box, self.pieces, self._inw
-        inward, split = self.U.inward, self._split
+        box, pieces, split = self.box, self.pieces, self._split
         for k in ks:
             c = cuts[k]
             n = cn[k]
@@ -1129,18 +1136,11 @@ class _Pieces:
                 if sc + r <= half or sc - r >= -half:
                     out.append(pi)
                     continue
+                s = self._entered(pi, n0, n1, n2, d, c.A, c.B, fn)
+                if s is None:
+                    out.append(pi)
+                    continue
                 ids, labs, srcs, _ = pieces[pi]
-                pts = [V[i] for i in ids]
-                s = [v[0] * n0 + v[1] * n1 + v[2] * n2 - d for v in pts]
-                if max(s) <= eps or min(s) >= -eps:
-                    out.append(pi)
-                    continue
-                w = inw.get(pi)
-                if w is None:
-                    w = inw[pi] = inward(ids, pts, fn)
-                if not _enters_inward(w, c.A, c.B, m):
-                    out.append(pi)
-                    continue
                 pos, neg = split(ids, labs, srcs, s, n, d, k, cut_src[k])
                 self._replace(pi, fi, pos, neg, out)
             by_face[fi] = out

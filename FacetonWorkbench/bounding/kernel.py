@@ -47,8 +47,14 @@ fails for good, and the result is the same as processing every pair in order.
   overhead costs more than the arithmetic it would vectorise.
 * Larger scenes generate pairs lazily in distance bands (each twice as long as the one
   before), only for facetons whose polygon still reaches that far (no all-pairs array:
-  10,000 facetons fit in a few hundred MiB). A band's pairs are screened in chunks by
-  vectorised tests on padded arrays (:class:`State`): reach, then the exact chord test.
+  10,000 facetons fit in about 200 MiB). The grid search for a band looks no farther than
+  two polygons can reach (the largest radii plus ``merge``), and the first band, where
+  every faceton is queried, visits each pair of neighbouring cells once
+  (:func:`.spatial.pairs_within`). A band's pairs are screened in chunks by vectorised
+  tests on padded arrays (:class:`State`): reach, then the exact chord test; coplanar
+  candidates go through the first steps of the exact coplanar test on arrays
+  (:func:`_bisector_crossed`), so only those whose polygons cross the bisector are split
+  one by one.
   The pairs that pass are processed in *rounds*: a pair is ready when neither of its
   facetons occurs in an earlier pending pair, so the ready pairs of a round touch
   pairwise distinct polygons and are tested and cut together by one vectorised clip.

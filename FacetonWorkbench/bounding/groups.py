@@ -1417,7 +1417,8 @@ def _passive_faces(ctx: _Context, units, cuts):
         subsets.append([fi for fi in range(len(U.faces)) if comp[fi] in hit])
     big = 0 if len(subsets[0]) >= len(subsets[1]) else 1
     U, subset = units[big], subsets[big]
-    comp = np.asarray(U.comp)
+    comp_l = U.comp
+    comp = np.asarray(comp_l)
     fs = np.asarray(subset, dtype=np.int64)
     c = comp[fs]
     order = np.argsort(c, kind="stable")
@@ -1430,14 +1431,15 @@ def _passive_faces(ctx: _Context, units, cuts):
     if inside.all() or not inside.any():
         return None
     quiet = set(roots[~inside].tolist())
-    faces = {fi for fi in subset if U.comp[fi] in quiet}
+    faces = {fi for fi in subset if comp_l[fi] in quiet}
     if U.loose:
         # every faceton is a kernel: a passive component is kept when one of its facetons
         # has all its faces there (its seed is there); mixed facetons: no shortcut
         where: Dict[int, set] = defaultdict(set)
+        owner = U.owner
         for fi in subset:
-            c = U.comp[fi]
-            where[U.owner[fi]].add(c if c in quiet else -1)
+            c = comp_l[fi]
+            where[owner[fi]].add(c if c in quiet else -1)
         if any(len(w) > 1 and (w - {-1}) for w in where.values()):
             return None
     return big, faces
@@ -2056,17 +2058,18 @@ def _seeds(ctx: _Context, U: _Unit, pc: _Pieces, gr: _Graph):
             pi = piece_of(f, cand)
             seeds.append((_norm(_sub(ctx.Pt[f], gr.centroid(pi))), pi))
     if not U.loose:
-        seeded = {gr.comp[pi] for _, pi in seeds}
+        gcomp = gr.comp
+        seeded = {gcomp[pi] for _, pi in seeds}
         kp = ctx.P[U.kernels[0]]
         comps: Dict[int, set] = defaultdict(set)
         for pi, p in enumerate(pc.pieces):
-            comps[gr.comp[pi]].add(U.owner[p[3]])
+            comps[gcomp[pi]].add(U.owner[p[3]])
         for comp in sorted(comps, key=lambda c: min(int(ctx.rank[o]) for o in comps[c])):
             if comp in seeded:
                 continue
             f = min(comps[comp], key=lambda o: (int(round(float(np.linalg.norm(ctx.P[o] - kp)) / ctx.quantum)),
                                                int(ctx.rank[o])))
-            cand = [q for q in by_owner[f] if gr.comp[q] == comp]
+            cand = [q for q in by_owner[f] if gcomp[q] == comp]
             pi = piece_of(f, cand)
             p = tuple(ctx.P[f].tolist())
             seeds.append((float(np.linalg.norm(ctx.P[f] - kp)) + _norm(_sub(p, gr.centroid(pi))), pi))

@@ -1448,8 +1448,9 @@ def _passive_faces(ctx: _Context, units, cuts):
 def _trim_pair(ctx: _Context, A: _Unit, B: _Unit, cuts, passive, t1, quiet=None):
     """Split, flood and rebuild the two units of a pair (G5-G8, G6a). ``passive``: (side,
     faces) left out of the work (:func:`_passive_faces`). Returns whether a unit changed,
-    or None when the other unit arrived at an intersection of a passive face (nothing is
-    changed then; the caller trims the pair again without passive faces).
+    or None when the other unit arrived at an intersection of a passive face, or a late
+    cut left out comes near a kept piece (:func:`_late_meet_kept`) (nothing is changed
+    then; the caller trims the pair again without passive faces).
 
     ``quiet``: the passive faces when they are worked on all the same (``passive`` None):
     they are split after the others, so that the other faces get the same vertices and
@@ -1951,7 +1952,7 @@ class _Graph:
             for pi, b0, b1 in zip(has.tolist(), (ends - cnt[has]).tolist(), ends.tolist()):
                 touch[pi] = tk[b0:b1]
         self.touch = touch
-        # adjacency over shared edges (of the active pieces); an edge within several
+        # adjacency over shared edges; an edge within several
         # intersections on one line (one plane, several faces) is one barrier: closed when
         # the other unit arrived at any
         if not len(p):
@@ -2077,7 +2078,7 @@ def _seeds(ctx: _Context, U: _Unit, pc: _Pieces, gr: _Graph):
 
 
 class _Passive(Exception):
-    """A unit arrived at an intersection of the other unit's passive pieces (_flood)."""
+    """A unit arrived at an intersection of the other unit's passive faces (_flood)."""
 
 
 def _flood(ctx: _Context, units, sides, graphs, cuts, seeds=None) -> bool:

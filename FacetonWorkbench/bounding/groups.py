@@ -509,9 +509,10 @@ class _Unit:
         self.faces0, self.box0 = self.faces, (self.lo, self.hi)
         self._closed0 = None
 
-    def set_mesh(self, V, faces, owner, src, boxes=None, Va=None):
-        """Install a mesh; ``boxes`` (per-face lo, hi arrays) and ``Va`` (``V`` as an array)
-        when the caller has them."""
+    def set_mesh(self, V, faces, owner, src, boxes=None, Va=None, comp=None):
+        """Install a mesh; ``boxes`` (per-face lo, hi arrays), ``Va`` (``V`` as an array)
+        and ``comp`` (the faces' connected components, as :attr:`comp` gives them) when
+        the caller has them."""
         self.V = V if (V and isinstance(V[0], tuple)) else [tuple(v) for v in V]
         self.faces, self.owner, self.src = faces, owner, src
         if faces:
@@ -528,7 +529,7 @@ class _Unit:
         self.flo, self.fhi = lo, hi
         self.lo = lo.min(axis=0) if len(lo) else np.full(3, np.inf)
         self.hi = hi.max(axis=0) if len(hi) else np.full(3, -np.inf)
-        self._comp = None
+        self._comp = comp
         self._padded = None
         self._boxl = None
 
@@ -562,8 +563,8 @@ class _Unit:
         if self._comp is None:
             faces = self.faces
             nf = len(faces)
-            if not nf:
-                self._comp = []
+            if nf <= SMALL_COMPONENTS:
+                self._comp = _edge_components(faces)
                 return self._comp
             L = np.fromiter(map(len, faces), dtype=np.int64, count=nf)
             E = int(L.sum())
@@ -579,6 +580,51 @@ class _Unit:
             fid = np.repeat(np.arange(nf), L)
             self._comp = _components(nf, fid[order][:-1][same], fid[order][1:][same]).tolist()
         return self._comp
+
+
+SMALL_COMPONENTS = 64  # up to this many faces, components by the loop (numpy's per-call cost)
+
+
+def _edge_components(polys, nv0=None, origin=None) -> Optional[List[int]]:
+    """Connected components of polygons (vertex-id lists) through shared edges (vertex
+    pairs), by union-find in plain Python: one label per polygon (labels only tell the
+    components apart; here the first polygon of each component).
+
+    With ``nv0`` and ``origin`` (per polygon, the vertex ids of the face it was cut from),
+    None when an edge between two vertices older than ``nv0`` is not an edge of its origin
+    face (a cut through two corners): such an edge might be shared with a face outside
+    ``polys``, so the caller computes the components of the whole mesh instead."""
+    parent = list(range(len(polys)))
+    first: Dict[tuple, int] = {}
+    sides: Dict[int, set] = {}
+    for k, f in enumerate(polys):
+        for a, b in zip(f, f[1:] + f[:1]):
+            key = (a, b) if a < b else (b, a)
+            if nv0 is not None and b < nv0 and a < nv0:
+                o = origin[k]
+                es = sides.get(id(o))
+                if es is None:
+                    es = sides[id(o)] = {(x, y) if x < y else (y, x) for x, y in zip(o, o[1:] + o[:1])}
+                if key not in es:
+                    return None
+            j = first.get(key)
+            if j is None:
+                first[key] = k
+                continue
+            while parent[j] != j:
+                j = parent[j]
+            r = k
+            while parent[r] != r:
+                r = parent[r]
+            if j != r:
+                parent[max(j, r)] = min(j, r)
+    out = []
+    for k in range(len(parent)):
+        r = k
+        while parent[r] != r:
+            r = parent[r]
+        out.append(r)
+    return out
 
 
 def _components(n: int, i: np.ndarray, j: np.ndarray) -> np.ndarray:
@@ -2160,7 +2206,7 @@ def _rebuild(U: _Unit, pc: _Pieces, keep, whole=frozenset()):
     src = [U.src[fi] for fi in rest]
     lo = [U.flo[rest]] if rest else []
     hi = [U.fhi[rest]] if rest else []
-    plo, phi = [], []
+    plo, phi, origin = [], [], []
     for pi, (ids, labs, srcs, fi) in enumerate(pc.pieces):
         if keep[pi] and fi in inside:
             faces.append(ids)
@@ -2168,11 +2214,20 @@ def _rebuild(U: _Unit, pc: _Pieces, keep, whole=frozenset()):
             src.append(list(srcs))
             plo.append(pc.box[pi][0])
             phi.append(pc.box[pi][1])
+            origin.append(U.faces[fi])
     if plo:
         lo.append(np.array(plo))
         hi.append(np.array(phi))
+    # components: the faces left out keep theirs (the touched components are whole ones,
+    # and the new pieces' edges are their faces' edges or new), the kept pieces get theirs
+    comp = None
+    old = U.comp
+    kept = _edge_components(faces[len(rest):], len(U.V), origin)
+    if kept is not None:
+        base = max(old) + 1 if old else 0
+        comp = [old[fi] for fi in rest] + [base + c for c in kept]
     U.set_mesh(pc.V, faces, owner, src,
-               (np.concatenate(lo), np.concatenate(hi)) if lo else None, pc.vertex_array())
+               (np.concatenate(lo), np.concatenate(hi)) if lo else None, pc.vertex_array(), comp)
 
 
 # ------------------------------------------------------------------------------------------

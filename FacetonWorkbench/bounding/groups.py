@@ -530,6 +530,7 @@ class _Unit:
         self.lo = lo.min(axis=0) if len(lo) else np.full(3, np.inf)
         self.hi = hi.max(axis=0) if len(hi) else np.full(3, -np.inf)
         self._comp = comp
+        self._members = None
         self._padded = None
         self._boxl = None
 
@@ -625,6 +626,25 @@ def _edge_components(polys, nv0=None, origin=None) -> Optional[List[int]]:
             r = parent[r]
         out.append(r)
     return out
+
+
+def _members(U: "_Unit") -> Dict[int, List[int]]:
+    """The faces of each connected component of the unit (label -> face indices in
+    order), computed once per mesh."""
+    if U._members is None:
+        m: Dict[int, List[int]] = defaultdict(list)
+        for fi, c in enumerate(U.comp):
+            m[c].append(fi)
+        U._members = m
+    return U._members
+
+
+def _faces_of(U: "_Unit", labels) -> List[int]:
+    """The faces of the components ``labels``, in face order."""
+    m = _members(U)
+    if len(labels) == 1:
+        return list(m[next(iter(labels))])
+    return sorted(chain.from_iterable(m[c] for c in labels))
 
 
 def _components(n: int, i: np.ndarray, j: np.ndarray) -> np.ndarray:
@@ -877,6 +897,7 @@ def _find_cuts(ctx: _Context, A: _Unit, B: _Unit) -> List[_Cut]:
     out.owners = (out.owner_arr[0].tolist(), out.owner_arr[1].tolist())
     out.face_arr = (ia[hit], ib[hit])
     out.ut_arr, out.t0_arr, out.t1_arr = uh, th0, th1
+    out.x0_arr = x0
     out.slo = (np.minimum(PA, PB) - m).tolist()
     out.shi = (np.maximum(PA, PB) + m).tolist()
     out.contacts = contacts
@@ -1440,8 +1461,7 @@ def _bound_pair(ctx: _Context, A: _Unit, B: _Unit, lines: list) -> bool:
         A.forget_new()
         B.forget_new()
         changed = _trim_pair(ctx, A, B, cuts, None, time.perf_counter(), passive)
-    for c in cuts:
-        lines.append((c.x0, c.u))
+    lines.append((cuts.x0_arr, cuts.ut_arr))  # the cuts' lines (x0, u), as arrays
     return changed
 
 
@@ -1455,40 +1475,37 @@ def _passive_faces(ctx: _Context, units, cuts):
     and in another touched one (then its seed is a matter of distances: no shortcut)."""
     if cuts.contacts:
         return None
-    comps, subsets = [], []
+    hits, sizes = [], []
     for side, U in enumerate(units):
-        comp = U.comp
+        comp, members = U.comp, _members(U)
         hit = {comp[f] for f in cuts.face_arr[side].tolist()}
-        comps.append(hit)
-        subsets.append([fi for fi in range(len(U.faces)) if comp[fi] in hit])
-    big = 0 if len(subsets[0]) >= len(subsets[1]) else 1
-    U, subset = units[big], subsets[big]
-    comp_l = U.comp
-    comp = np.asarray(comp_l)
-    fs = np.asarray(subset, dtype=np.int64)
-    c = comp[fs]
-    order = np.argsort(c, kind="stable")
-    starts = np.flatnonzero(np.r_[True, c[order][1:] != c[order][:-1]])
-    roots = c[order][starts]
-    lo = np.minimum.reduceat(U.flo[fs[order]], starts, axis=0) - ctx.merge
-    hi = np.maximum.reduceat(U.fhi[fs[order]], starts, axis=0) + ctx.merge
+        hits.append(hit)
+        sizes.append(sum(len(members[c]) for c in hit))
+    big = 0 if sizes[0] >= sizes[1] else 1
+    U, members = units[big], _members(units[big])
+    roots = sorted(hits[big])
+    fs = np.fromiter(chain.from_iterable(members[c] for c in roots), dtype=np.int64, count=sizes[big])
+    starts = np.cumsum([0] + [len(members[c]) for c in roots[:-1]])
+    lo = np.minimum.reduceat(U.flo[fs], starts, axis=0) - ctx.merge
+    hi = np.maximum.reduceat(U.fhi[fs], starts, axis=0) + ctx.merge
     kp = np.asarray(units[1 - big].kp, dtype=float)
     inside = ((kp[None, :, :] >= lo[:, None, :]) & (kp[None, :, :] <= hi[:, None, :])).all(axis=2).any(axis=1)
     if inside.all() or not inside.any():
         return None
-    quiet = set(roots[~inside].tolist())
-    faces = {fi for fi in subset if comp_l[fi] in quiet}
+    quiet = [c for c, x in zip(roots, inside.tolist()) if not x]
     if U.loose:
         # every faceton is a kernel: a passive component is kept when one of its facetons
         # has all its faces there (its seed is there); mixed facetons: no shortcut
+        quiet_set = set(quiet)
         where: Dict[int, set] = defaultdict(set)
         owner = U.owner
-        for fi in subset:
-            c = comp_l[fi]
-            where[owner[fi]].add(c if c in quiet else -1)
+        for c in roots:
+            w = c if c in quiet_set else -1
+            for fi in members[c]:
+                where[owner[fi]].add(w)
         if any(len(w) > 1 and (w - {-1}) for w in where.values()):
             return None
-    return big, faces
+    return big, set(chain.from_iterable(members[c] for c in quiet))
 
 
 def _trim_pair(ctx: _Context, A: _Unit, B: _Unit, cuts, passive, t1, quiet=None):
@@ -1517,9 +1534,9 @@ def _trim_pair(ctx: _Context, A: _Unit, B: _Unit, cuts, passive, t1, quiet=None)
         # only the connected components that an intersection touches can change: the others
         # keep every face (they are seeded, G6), so they are left out of the work
         comp = U.comp
-        hit = {comp[c.fa if side == 0 else c.fb] for c in cuts}
+        hit = {comp[f] for f in cuts.face_arr[side].tolist()}
         hit.update(comp[fc[side]] for fc in contacts)
-        subset = [fi for fi in range(len(U.faces)) if comp[fi] in hit]
+        subset = _faces_of(U, hit)
         last = None
         if passive is not None and passive[0] == side:
             subset = [fi for fi in subset if fi not in passive[1]]
@@ -2344,7 +2361,8 @@ def _unit_facetons(U: _Unit):
 
 
 def _t_junctions(ctx, verts, faces, srcs, lines):
-    """Insert vertices lying inside edges along the intersection lines (G9)."""
+    """Insert vertices lying inside edges along the intersection lines (G9). ``lines``:
+    chunks (X0, U) of lines x0 + t u, one row per line."""
     if not lines:
         return
     tol = ctx.merge
@@ -2354,28 +2372,17 @@ def _t_junctions(ctx, verts, faces, srcs, lines):
             v2f[v].append(fi)
     # one key per line: lines given twice bit for bit (cuts of one pair of planes) are
     # dropped first, then lines equal within the tolerances (direction to 1e-9, the foot
-    # of the origin to ``tol``), whichever way their direction points
-    same = set()
-    X0, U = [], []
-    for x0, u in lines:
-        raw = (x0.tobytes(), u.tobytes())
-        if raw not in same:
-            same.add(raw)
-            X0.append(x0)
-            U.append(u)
-    X0, U = np.array(X0), np.array(U)
+    # of the origin to ``tol``), whichever way their direction points; each time the
+    # first of equal rows is kept, in order
+    X0 = np.concatenate([x for x, _ in lines])
+    U = np.concatenate([u for _, u in lines])
+    first = _first_rows(np.hstack([X0, U]))
+    X0, U = X0[first], U[first]
     k = np.argmax(np.abs(U), axis=1)
     U = np.where((U[np.arange(len(U)), k] < 0)[:, None], -U, U)
     ux = np.matmul(U[:, None, :], X0[:, :, None])[:, 0, 0]  # u @ x0, row by row
-    kd = np.round(U / 1e-9).tolist()
-    kx = np.round((X0 - U * ux[:, None]) / tol).tolist()
-    seen = set()
-    keep = []
-    for i in range(len(U)):
-        key = (tuple(kd[i]), tuple(kx[i]))
-        if key not in seen:
-            seen.add(key)
-            keep.append(i)
+    # (+ 0.0: a rounded -0.0 is the key 0.0, as Python compares them)
+    keep = _first_rows(np.hstack([np.round(U / 1e-9), np.round((X0 - U * ux[:, None]) / tol)]) + 0.0).tolist()
     # the vertices on each line (within tol) and their positions along it, for all lines
     # in a few batches (the same arithmetic as line by line)
     on_lines = []
@@ -2448,6 +2455,15 @@ def _t_junctions(ctx, verts, faces, srcs, lines):
             for v in new_f:
                 if fi not in v2f[v]:
                     v2f[v].append(fi)
+
+
+def _first_rows(A: np.ndarray) -> np.ndarray:
+    """Indices of the first of each set of rows of ``A`` equal bit for bit, ascending."""
+    A = np.ascontiguousarray(A)
+    _, first = np.unique(A.view(np.dtype((np.void, A.dtype.itemsize * A.shape[1]))).ravel(),
+                         return_index=True)
+    first.sort()
+    return first
 
 
 def _merge_coplanar(ctx, verts, faces, owners, srcs):

@@ -2366,10 +2366,6 @@ def _t_junctions(ctx, verts, faces, srcs, lines):
     if not lines:
         return
     tol = ctx.merge
-    v2f: Dict[int, List[int]] = defaultdict(list)
-    for fi, f in enumerate(faces):
-        for v in f:
-            v2f[v].append(fi)
     # one key per line: lines given twice bit for bit (cuts of one pair of planes) are
     # dropped first, then lines equal within the tolerances (direction to 1e-9, the foot
     # of the origin to ``tol``), whichever way their direction points; each time the
@@ -2408,6 +2404,17 @@ def _t_junctions(ctx, verts, faces, srcs, lines):
             on = np.nonzero(D2[r] <= tol * tol)[0]
             if len(on) >= 3:
                 on_lines.append((on, T[r]))
+    # every edge of the faces as they came, to find for each line at once the faces with an
+    # edge on it that has a vertex of the line inside; only those, and the faces changed by
+    # an earlier line, are looked at edge by edge (the others would be left as they are)
+    EL = np.fromiter(map(len, faces), dtype=np.int64, count=len(faces))
+    EA = np.fromiter(chain.from_iterable(faces), dtype=np.int64, count=int(EL.sum()))
+    nxt = np.arange(1, len(EA) + 1)
+    nxt[np.cumsum(EL) - 1] = np.cumsum(EL) - EL
+    EB = EA[nxt]
+    EF = np.repeat(np.arange(len(faces)), EL)
+    onmask = np.zeros(len(verts), dtype=bool)
+    changed = set()
     for on, t in on_lines:
         onl = on.tolist()
         onset = set(onl)
@@ -2415,8 +2422,16 @@ def _t_junctions(ctx, verts, faces, srcs, lines):
         tv = dict(zip(onl, tl))
         along = sorted(zip(tl, onl))  # (position, vertex) in order along the line
         ts = [x for x, _ in along]
-        cand = sorted({fi for v in onset for fi in v2f[v]})
-        for fi in cand:
+        onmask[on] = True
+        e = np.flatnonzero(onmask[EA] & onmask[EB])
+        onmask[on] = False
+        ta, tb = t[EA[e]], t[EB[e]]
+        tsa = np.asarray(ts)
+        inner = np.searchsorted(tsa, np.maximum(ta, tb) - tol, "left") > \
+            np.searchsorted(tsa, np.minimum(ta, tb) + tol, "right")
+        cand = set(EF[e[inner]].tolist())
+        cand.update(fi for fi in changed if not onset.isdisjoint(faces[fi]))
+        for fi in sorted(cand):
             f = faces[fi]
             m = len(f)
             ins = None  # edge index -> the vertices inside it, in order from its start
@@ -2452,9 +2467,7 @@ def _t_junctions(ctx, verts, faces, srcs, lines):
                         new_f.append(v); new_s.append(sf[k])
             faces[fi] = new_f
             srcs[fi] = new_s
-            for v in new_f:
-                if fi not in v2f[v]:
-                    v2f[v].append(fi)
+            changed.add(fi)
 
 
 def _first_rows(A: np.ndarray) -> np.ndarray:

@@ -455,8 +455,12 @@ def _plain_batch(ctx: _Context, sets: List[List[Faceton]]) -> List[Mesh]:
     state = K.ListState(setup, polys, labels)
     ii, jj, starts = [], [], []
     o = 0
+    tri = {}  # the pairs of a set of n, per n (the leaves of a tree are mostly a few sizes)
     for x in sets:
-        a, b = np.triu_indices(len(x), k=1)
+        n = len(x)
+        if n not in tri:
+            tri[n] = np.triu_indices(n, k=1)
+        a, b = tri[n]
         ii.append(a + o)
         jj.append(b + o)
         starts.append(o)
@@ -472,7 +476,7 @@ def _plain_batch(ctx: _Context, sets: List[List[Faceton]]) -> List[Mesh]:
     subs, sps, sls = [], [], []
     for x, o in zip(sets, starts):
         n = len(x)
-        subs.append(ctx.leaf_setup(x))
+        subs.append(setup.subset(o, o + n))  # = ctx.leaf_setup(x), from the rows of all
         sps.append(state.polys[o:o + n])
         sls.append([[l - o if l >= 0 else l for l in labs] for labs in state.labels[o:o + n]])
     if assemble_many is not None:  # the kernel's one pass for all sets, each exactly assemble

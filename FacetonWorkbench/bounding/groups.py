@@ -840,8 +840,8 @@ def _chords(P: np.ndarray, n: np.ndarray, d: np.ndarray, u: np.ndarray, eps: flo
     ``n[k] . x = d[k]`` (closed: vertices within eps count); lo > hi where they miss."""
     s = np.einsum("kvc,kc->kv", P, n) - d[:, None]
     t = np.einsum("kvc,kc->kv", P, u)
-    sb = np.roll(s, -1, axis=1)
-    tb = np.roll(t, -1, axis=1)
+    sb = np.concatenate((s[:, 1:], s[:, :1]), axis=1)  # the next vertex's (np.roll, cheaper)
+    tb = np.concatenate((t[:, 1:], t[:, :1]), axis=1)
     on = np.abs(s) <= eps
     cross = ((s > eps) & (sb < -eps)) | ((s < -eps) & (sb > eps))
     with np.errstate(divide="ignore", invalid="ignore"):
@@ -849,6 +849,13 @@ def _chords(P: np.ndarray, n: np.ndarray, d: np.ndarray, u: np.ndarray, eps: flo
     lo = np.minimum(np.where(on, t, np.inf).min(axis=1), np.where(cross, tx, np.inf).min(axis=1))
     hi = np.maximum(np.where(on, t, -np.inf).max(axis=1), np.where(cross, tx, -np.inf).max(axis=1))
     return lo, hi
+
+
+def _widened(P: np.ndarray, cap: int) -> np.ndarray:
+    """Padded faces (F, w, 3) as (F, cap, 3), each padded further with its last vertex."""
+    if P.shape[1] == cap:
+        return P
+    return np.concatenate((P, np.repeat(P[:, -1:], cap - P.shape[1], axis=1)), axis=1)
 
 
 def _find_cuts(ctx: _Context, A: _Unit, B: _Unit) -> List[_Cut]:
@@ -876,8 +883,14 @@ def _find_cuts(ctx: _Context, A: _Unit, B: _Unit) -> List[_Cut]:
         return []
     ia, ib, oa, ob, na, nb, da, db, u, ln = (x[keep] for x in (ia, ib, oa, ob, na, nb, da, db, u, ln))
     u = u / ln[:, None]
-    lo_a, hi_a = _chords(_padded(A)[ia], nb, db, u, ctx.eps)
-    lo_b, hi_b = _chords(_padded(B)[ib], na, da, u, ctx.eps)
+    # both sides' chords in one call: the faces of both padded to one width (more copies of
+    # the last vertex change no chord)
+    FA, FB = _padded(A)[ia], _padded(B)[ib]
+    cap = max(FA.shape[1], FB.shape[1])
+    k = len(ia)
+    lo, hi = _chords(np.concatenate((_widened(FA, cap), _widened(FB, cap))), np.concatenate((nb, na)),
+                     np.concatenate((db, da)), np.concatenate((u, u)), ctx.eps)
+    lo_a, hi_a, lo_b, hi_b = lo[:k], hi[:k], lo[k:], hi[k:]
     t0 = np.maximum(lo_a, lo_b)
     t1 = np.minimum(hi_a, hi_b)
     hit = np.nonzero((t1 - t0 > m) & (lo_a <= hi_a) & (lo_b <= hi_b))[0]

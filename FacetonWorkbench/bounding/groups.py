@@ -2329,7 +2329,35 @@ def _assemble(ctx: _Context, units: List[_Unit], lines) -> Mesh:
 def _clean(ids, srcs, vt, normal, merge):
     """A face after vertex fusion: collapsed edges dropped, a face pinched at a repeated
     vertex split into its loops, loops thinner than ``merge`` dropped (as the plain
-    kernel's assembly does)."""
+    kernel's assembly does). ``normal``: the owner's normal as a tuple of floats."""
+    if len(set(ids)) == len(ids):  # nothing fused here: no collapsed edge, no pinch
+        loops = [(ids, srcs)]
+    else:
+        loops = _loops(ids, srcs)
+    out = []
+    n0, n1, n2 = normal
+    for f, s in loops:
+        if len(f) < 3:
+            continue
+        P = [vt[i] for i in f]
+        # area about n and perimeter (_cross, _norm(_sub) and _dot inlined, same order)
+        x0 = x1 = x2 = 0.0
+        per = 0.0
+        for (a0, a1, a2), (b0, b1, b2) in zip(P, P[1:] + P[:1]):
+            x0 += a1 * b2 - a2 * b1
+            x1 += a2 * b0 - a0 * b2
+            x2 += a0 * b1 - a1 * b0
+            e0, e1, e2 = b0 - a0, b1 - a1, b2 - a2
+            per += math.sqrt(e0 * e0 + e1 * e1 + e2 * e2)
+        if abs(0.5 * (x0 * n0 + x1 * n1 + x2 * n2)) <= merge * per:
+            continue
+        out.append((f, s))
+    return out
+
+
+def _loops(ids, srcs):
+    """The loops of a face whose vertex ids repeat: collapsed edges (an id twice in a row)
+    dropped, then split at each repeated vertex."""
     m = len(ids)
     n_ids, n_s = [], []
     for k in range(m):
@@ -2352,25 +2380,7 @@ def _clean(ids, srcs, vt, normal, merge):
         i, j = split
         stack.append((f[i:j], s[i:j]))
         stack.append((f[:i] + f[j:], s[:i] + s[j:]))
-    out = []
-    n0, n1, n2 = (float(c) for c in normal)
-    for f, s in loops:
-        if len(f) < 3:
-            continue
-        P = [vt[i] for i in f]
-        # area about n and perimeter (_cross, _norm(_sub) and _dot inlined, same order)
-        x0 = x1 = x2 = 0.0
-        per = 0.0
-        for (a0, a1, a2), (b0, b1, b2) in zip(P, P[1:] + P[:1]):
-            x0 += a1 * b2 - a2 * b1
-            x1 += a2 * b0 - a0 * b2
-            x2 += a0 * b1 - a1 * b0
-            e0, e1, e2 = b0 - a0, b1 - a1, b2 - a2
-            per += math.sqrt(e0 * e0 + e1 * e1 + e2 * e2)
-        if abs(0.5 * (x0 * n0 + x1 * n1 + x2 * n2)) <= merge * per:
-            continue
-        out.append((f, s))
-    return out
+    return loops
 
 
 def _unit_facetons(U: _Unit):
@@ -2505,9 +2515,7 @@ def _merge_coplanar(ctx, verts, faces, owners, srcs):
     while True:
         edge_users: Dict[tuple, List[int]] = defaultdict(list)
         for fi, f in enumerate(faces):
-            m = len(f)
-            for k in range(m):
-                a, b = f[k], f[(k + 1) % m]
+            for a, b in zip(f, f[1:] + f[:1]):
                 edge_users[(a, b) if a < b else (b, a)].append(fi)
         merged = False
         dead = set()
@@ -2596,10 +2604,11 @@ def _orient(verts, faces, srcs):
     from collections import deque
     edge_faces: Dict[tuple, list] = defaultdict(list)
     for fi, f in enumerate(faces):
-        m = len(f)
-        for k in range(m):
-            a, b = f[k], f[(k + 1) % m]
-            edge_faces[(a, b) if a < b else (b, a)].append((fi, a < b))
+        for a, b in zip(f, f[1:] + f[:1]):
+            if a < b:
+                edge_faces[(a, b)].append((fi, True))
+            else:
+                edge_faces[(b, a)].append((fi, False))
     flip = [None] * len(faces)
     for seed in range(len(faces)):
         if flip[seed] is not None:
@@ -2611,15 +2620,14 @@ def _orient(verts, faces, srcs):
         while queue:
             fi = queue.popleft()
             f = faces[fi]
-            m = len(f)
-            for k in range(m):
-                a, b = f[k], f[(k + 1) % m]
+            ffi = flip[fi]
+            for a, b in zip(f, f[1:] + f[:1]):
                 users = edge_faces[(a, b) if a < b else (b, a)]
                 if len(users) != 2 or users[0][0] == users[1][0]:
                     closed = False
                     continue
                 g, gdir = users[1] if users[0][0] == fi else users[0]
-                want = not ((a < b) ^ flip[fi])
+                want = not ((a < b) ^ ffi)
                 if flip[g] is None:
                     flip[g] = gdir ^ want
                     comp.append(g)

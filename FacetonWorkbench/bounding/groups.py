@@ -180,7 +180,7 @@ except ImportError:  # an older kernel: one assembly per leaf
     assemble_many = None
 from .faceton import Faceton
 from .mesh import Mesh
-from .spatial import clusters
+from .spatial import clusters, triu_pairs
 from .transform import Pose, check_rotation
 
 BOX_SOURCE = ""
@@ -455,12 +455,8 @@ def _plain_batch(ctx: _Context, sets: List[List[Faceton]]) -> List[Mesh]:
     state = K.ListState(setup, polys, labels)
     ii, jj, starts = [], [], []
     o = 0
-    tri = {}  # the pairs of a set of n, per n (the leaves of a tree are mostly a few sizes)
     for x in sets:
-        n = len(x)
-        if n not in tri:
-            tri[n] = np.triu_indices(n, k=1)
-        a, b = tri[n]
+        a, b = triu_pairs(len(x))  # (kept per size: a tree's leaves are mostly a few sizes)
         ii.append(a + o)
         jj.append(b + o)
         starts.append(o)

@@ -71,7 +71,7 @@ from . import polygon as P
 from .assemble import assemble, assemble_arrays
 from .faceton import Faceton
 from .mesh import Mesh
-from .spatial import neighbours, pairs_within
+from .spatial import neighbours, pairs_within, triu_pairs
 
 #: below this many facetons all pairs are generated at once (cheaper than bands)
 ALL_PAIRS_MAX = 160
@@ -792,7 +792,7 @@ def _ready(a, b, n):
 
 
 def _all_pairs(setup: Setup):
-    ii, jj = np.triu_indices(setup.n, k=1)
+    ii, jj = triu_pairs(setup.n)
     diff = setup.P[ii] - setup.P[jj]
     dist = np.sqrt(np.einsum("ij,ij->i", diff, diff))
     dq = np.rint(dist / setup.quantum).astype(np.int64)

@@ -106,6 +106,22 @@ def pairs_within(points: np.ndarray, radius: float):
     return _within(points, np.concatenate(first), np.concatenate(second), radius)
 
 
+#: up to this many points, close_pairs tests every pair (at most 2,016)
+CLOSE_ALL_PAIRS = 64
+_TRIU: dict = {}
+
+
+def triu_pairs(n: int):
+    """Every pair (a, b), a < b, of n items, as ``np.triu_indices(n, k=1)`` (kept for n up
+    to 256: small sizes recur). The arrays are shared: do not write to them."""
+    t = _TRIU.get(n)
+    if t is None:
+        t = np.triu_indices(n, k=1)
+        if n <= 256:
+            _TRIU[n] = t
+    return t
+
+
 def close_pairs(points: np.ndarray, radius: float):
     """All (a, b), a != b, with |points[a] - points[b]| <= radius, for a tiny radius.
 
@@ -115,6 +131,9 @@ def close_pairs(points: np.ndarray, radius: float):
     cell wall are looked up in the neighbouring cells.
     """
     n = len(points)
+    if n <= CLOSE_ALL_PAIRS:  # few points: every pair, cheaper than hashing them into cells
+        a, b = triu_pairs(n)
+        return _within(points, a, b, radius)
     size = 1024.0 * radius
     # half a cell below the lowest point, so that no point lies on a cell wall merely by
     # being the lowest (the wall look-up below is the expensive part for small inputs)

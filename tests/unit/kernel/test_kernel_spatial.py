@@ -50,3 +50,29 @@ def test_neighbours_of_a_query(k):
     assert set(qi.tolist()) <= set(query.tolist())
     want = {p for p in expect if p[0] in set(query.tolist()) or p[1] in set(query.tolist())}
     assert _unordered(qi, qj) == want
+
+
+def _fusion_points(r, n, radius):
+    """n points in clumps of coincident-ish vertices (within, at and beyond ``radius``)."""
+    base = r.uniform(-3000, 3000, size=(max(1, n // 3), 3))
+    pts = base[r.integers(0, len(base), size=n)]
+    return pts + r.choice([0.0, 0.3, 1.0, 1.7], size=(n, 1)) * radius * r.normal(size=(n, 3)) / np.sqrt(3)
+
+
+@pytest.mark.parametrize("n", [2, 5, 20, 64, 65, 200])
+def test_close_pairs_every_pair_by_either_path(n, monkeypatch):
+    # up to CLOSE_ALL_PAIRS points every pair is tested, above them the cells are searched;
+    # both must give the brute-force pairs, so the clusters (vertex fusion) are the same
+    from FacetonWorkbench.bounding import spatial
+    r = np.random.default_rng(n)
+    radius = 0.01
+    for _ in range(20):
+        points = _fusion_points(r, n, radius)
+        expect = _brute(points, radius)
+        got = _unordered(*spatial.close_pairs(points, radius))
+        monkeypatch.setattr(spatial, "CLOSE_ALL_PAIRS", 0)  # the cell search, whatever n
+        grid = _unordered(*spatial.close_pairs(points, radius))
+        labels = spatial.clusters(points, radius)
+        monkeypatch.undo()
+        assert got == expect == grid
+        assert np.array_equal(spatial.clusters(points, radius), labels)

@@ -504,7 +504,8 @@ class _Unit:
         self.set_mesh(mesh.vertices.tolist(), [list(f) for f in mesh.faces],
                       [ctx.index[o] for o in mesh.owners],
                       [list(s) if s else [BOX_SOURCE] * len(f)
-                       for f, s in zip(mesh.faces, mesh.edge_sources or [()] * len(mesh.faces))])
+                       for f, s in zip(mesh.faces, mesh.edge_sources or [()] * len(mesh.faces))],
+                      Va=np.asarray(mesh.vertices, dtype=float))
         # the mesh as the unit came (for the roles of a contact, G5a): faces and box
         self.faces0, self.box0 = self.faces, (self.lo, self.hi)
         self._closed0 = None

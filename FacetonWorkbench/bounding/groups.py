@@ -2580,6 +2580,7 @@ def _union(verts, fa, sa, fb, sb, n, tol):
     while fa[i] != last:
         out.append(fa[i]); out_s.append(sa[i])
         i = (i + 1) % ma
+    at_last = len(out)  # where b's path starts: at ``last``
     j = (e + 1) % mb
     while j != s0:
         out.append(fb[j]); out_s.append(sb[j])
@@ -2587,6 +2588,17 @@ def _union(verts, fa, sa, fb, sb, n, tol):
     if len(out) < 3 or len(set(out)) != len(out):
         return None
     P = [verts[i] for i in out]
+    # the other corners are corners of a or b: the union is most often refused at the ends
+    # of the chain (``first`` at 0, ``last`` where b's path starts), tried first
+    m = len(P)
+    for c in (0, at_last):
+        (p0, p1, p2), (q0, q1, q2), (r0, r1, r2) = P[c - 1], P[c], P[(c + 1) % m]
+        a0, a1, a2 = q0 - p0, q1 - p1, q2 - p2
+        b0, b1, b2 = r0 - q0, r1 - q1, r2 - q2
+        la = math.sqrt(a0 * a0 + a1 * a1 + a2 * a2)
+        lb = math.sqrt(b0 * b0 + b1 * b1 + b2 * b2)
+        if (a1 * b2 - a2 * b1) * n0 + (a2 * b0 - a0 * b2) * n1 + (a0 * b1 - a1 * b0) * n2 < -tol * (la + lb):
+            return None
     # every corner turns left within tol (_sub, _norm, _cross and _dot inlined, same order)
     E = [(q0 - p0, q1 - p1, q2 - p2) for (p0, p1, p2), (q0, q1, q2) in zip(P, P[1:] + P[:1])]
     L = [math.sqrt(e0 * e0 + e1 * e1 + e2 * e2) for e0, e1, e2 in E]

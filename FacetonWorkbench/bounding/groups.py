@@ -2509,6 +2509,7 @@ def _merge_coplanar(ctx, verts, faces, owners, srcs):
     vt = [tuple(v) for v in verts.tolist()]
     nrm = {o: tuple(ctx.N[o].tolist()) for o in set(owners)}
     failed = set()  # pairs of faces (as they were) whose union is not convex: not retried
+    wound: Dict[tuple, tuple] = {}  # faces wound counter-clockwise (_union), each once
     while True:
         edge_users: Dict[tuple, List[int]] = defaultdict(list)
         for fi, f in enumerate(faces):
@@ -2525,7 +2526,7 @@ def _merge_coplanar(ctx, verts, faces, owners, srcs):
             fk = (tuple(faces[p]), tuple(faces[q]), owners[p])
             if fk in failed:
                 continue
-            res = _union(vt, faces[p], srcs[p], faces[q], srcs[q], nrm[owners[p]], ctx.merge)
+            res = _union(vt, faces[p], srcs[p], faces[q], srcs[q], nrm[owners[p]], ctx.merge, wound)
             if res is None:
                 failed.add(fk)
                 continue
@@ -2540,14 +2541,24 @@ def _merge_coplanar(ctx, verts, faces, owners, srcs):
         srcs[:] = [srcs[i] for i in keep]
 
 
-def _union(verts, fa, sa, fb, sb, n, tol):
+def _union(verts, fa, sa, fb, sb, n, tol, wound=None):
     """Union of two convex faces that share one chain of edges, if it is convex; else None.
 
     Both faces are first wound counter-clockwise about ``n``; the union's boundary is a's
-    path from the chain's first vertex round to its last, then b's path back."""
+    path from the chain's first vertex round to its last, then b's path back. ``wound``: a
+    dict keeping the faces as wound, for a caller that tries a face with several others."""
     n0, n1, n2 = n
 
     def ccw(f, s):
+        if wound is None:
+            return _wound(f, s)
+        key = (tuple(f), tuple(s), n)
+        w = wound.get(key)
+        if w is None:
+            w = wound[key] = _wound(f, s)
+        return w
+
+    def _wound(f, s):
         # the sum of cross(P[k], P[k + 1]) and its dot with n, as _cross and _dot compute them
         P = [verts[i] for i in f]
         x0 = x1 = x2 = 0.0
@@ -2562,8 +2573,8 @@ def _union(verts, fa, sa, fb, sb, n, tol):
     fa, sa = ccw(fa, sa)
     fb, sb = ccw(fb, sb)
     ma, mb = len(fa), len(fb)
-    a_edges = {(fa[i], fa[(i + 1) % ma]) for i in range(ma)}
-    sh = [(fb[(i + 1) % mb], fb[i]) in a_edges for i in range(mb)]
+    a_edges = set(zip(fa, fa[1:] + fa[:1]))
+    sh = [(q, p) in a_edges for p, q in zip(fb, fb[1:] + fb[:1])]  # b's edge i shared (reversed)
     starts = [i for i in range(mb) if sh[i] and not sh[i - 1]]
     if len(starts) != 1 or all(sh):
         return None

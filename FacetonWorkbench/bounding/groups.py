@@ -1758,6 +1758,12 @@ def _contact_graph(ctx: _Context, pc: "_Pieces", gr: "_Graph", touching: dict, o
                 set_bar(q, entry, tuple(sorted(set(ks))))
 
 
+# units of up to this many pieces build their graph with plain loops, larger ones with
+# array operations: numpy's fixed cost per call dominates below (~20 pieces: loops ~2x
+# cheaper), its lower cost per edge above (~400 pieces: arrays ~1.4x cheaper)
+_GRAPH_LOOPS_MAX = 100
+
+
 class _Graph:
     """Adjacency of a unit's pieces, with barriers and intersection contacts (G5, G6, G8).
 
@@ -1775,23 +1781,150 @@ class _Graph:
         self.ctx = ctx
         self.passive_cuts = frozenset()
         self.arrived = set()
+        self.V = pc.V
+        npieces = len(pc.pieces)
+        self.adj: List[list] = [[] for _ in range(npieces)]
+        self.reached = [False] * npieces
+        self.dist = [math.inf] * npieces
+        self._comp = None
+        if npieces > _GRAPH_LOOPS_MAX:
+            self._build_arrays(ctx, pc)
+        else:
+            self._build_loops(ctx, pc)
+
+    def _build_loops(self, ctx: _Context, pc: _Pieces):
+        """The graph with plain loops, for small units (at ~20 pieces numpy's per-call cost
+        dominates): the same values, in the same order, as :meth:`_build_arrays`."""
+        V, pieces, cuts, merge = pc.V, pc.pieces, pc.cuts, ctx.merge
+        nv = len(V)
+        npieces = len(pieces)
+        touch = [()] * npieces
+        barriers: Dict[int, set] = {}  # edge key -> intersections whose S holds the edge
+        shared: Dict[int, List[int]] = {}  # edge key -> the pieces with that edge, in edge order
+        planes: Dict[int, list] = {}  # face -> its cutting planes: (n, d, cuts on that plane)
+        if cuts:
+            lg = pc.line_group
+            # the cuts by face and partner faceton: one plane test per partner
+            no = len(ctx.Nt)
+            by_owner: Dict[int, List[int]] = {}
+            for k, fo in enumerate(zip(cuts.face_arr[pc.side].tolist(), cuts.owners[1 - pc.side])):
+                key = fo[0] * no + fo[1]
+                ks = by_owner.get(key)
+                if ks is None:
+                    by_owner[key] = [k]
+                else:
+                    ks.append(k)
+            cn, cd = pc.cn, pc.cd
+            for key, ks in by_owner.items():
+                pl = (cn[ks[0]], cd[ks[0]], ks)
+                fl = planes.get(key // no)
+                if fl is None:
+                    planes[key // no] = [pl]
+                else:
+                    fl.append(pl)
+        met: Dict[int, tuple] = {}  # cut edge key -> (its line's cuts, those it overlaps)
+        cent = []
+        for pi, pce in enumerate(pieces):
+            ids, labs = pce[0], pce[1]
+            pts = [V[i] for i in ids]
+            fpl = planes.get(pce[3])
+            tp = []
+            s0 = s1 = s2 = 0.0  # the centroid, summed in order from 0 as _centroid does
+            for a, b, lab, pa, pb in zip(ids, ids[1:] + ids[:1], labs, pts, pts[1:] + pts[:1]):
+                x0, x1, x2 = pa
+                s0 += x0
+                s1 += x1
+                s2 += x2
+                key = a * nv + b if a < b else b * nv + a
+                s = shared.get(key)
+                if s is None:
+                    shared[key] = [pi]
+                else:
+                    s.append(pi)
+                if lab[0] == "k":  # a cut edge: every intersection on its line (G8)
+                    ks = lg[lab[1]]
+                    m = met.get(key)
+                    if m is not None and m[0] is ks:  # the piece across the cut: the same tests
+                        tp += m[1]
+                        continue
+                elif fpl:  # an original edge: the intersections of its face whose plane holds it
+                    ks = []
+                    for (n0, n1, n2), d, g in fpl:
+                        # (the products summed as einsum sums them over 3 components)
+                        if abs(x0 * n0 + x2 * n2 + x1 * n1 - d) <= merge and \
+                                abs(pb[0] * n0 + pb[2] * n2 + pb[1] * n1 - d) <= merge:
+                            ks += g
+                else:
+                    continue
+                over = []
+                for k in ks:  # overlap with S_k beyond merge: a contact; within S_k: a barrier
+                    c = cuts[k]
+                    u0, u1, u2 = c.ut
+                    ta = x0 * u0 + x1 * u1 + x2 * u2
+                    tb = pb[0] * u0 + pb[1] * u1 + pb[2] * u2
+                    lo, hi = (ta, tb) if ta < tb else (tb, ta)
+                    t0, t1 = c.t0, c.t1
+                    if (hi if hi < t1 else t1) - (lo if lo > t0 else t0) > merge:
+                        over.append(k)
+                        if lo >= t0 - merge and hi <= t1 + merge:
+                            bs = barriers.get(key)
+                            if bs is None:
+                                barriers[key] = {k}
+                            else:
+                                bs.add(k)
+                tp += over
+                met[key] = (ks, over)
+            m = len(ids)
+            cent.append((s0 / m, s1 / m, s2 / m))
+            if tp:
+                touch[pi] = sorted(set(tp))
+        self.cent = cent  # per piece: centroid (x, y, z) (for the seeds)
+        self.touch = touch
+        # pieces sharing an edge: edges held by two pieces by key, then those held by more
+        # (every pair once, in edge order)
+        pairs = sorted((key, s) for key, s in shared.items() if len(s) == 2)
+        more = sorted(key for key, s in shared.items() if len(s) > 2)
+        for key in more:
+            s = shared[key]
+            pairs += [(key, (s[x], s[y])) for x in range(len(s)) for y in range(x + 1, len(s))]
+        adj = self.adj
+        owner = pc.U.owner
+        qu = ctx.quantum
+        sqrt = math.sqrt
+        for key, (p, q) in pairs:
+            if p == q:
+                continue
+            pa, pb = V[key // nv], V[key % nv]
+            fp, fq = pieces[p][3], pieces[q][3]
+            bar = None
+            if fp == fq or owner[fp] == owner[fq]:
+                bs = barriers.get(key)
+                if bs:
+                    bar = tuple(sorted(bs))
+            # the flood's steps, computed once: centroid -> edge midpoint on either side
+            # (as _norm(_sub(.)) computes them) and the midpoint in quanta (the front's
+            # tie key); midpoints stay lists: the flood only compares them
+            m0, m1, m2 = 0.5 * (pa[0] + pb[0]), 0.5 * (pa[1] + pb[1]), 0.5 * (pa[2] + pb[2])
+            mid = [m0, m1, m2]
+            m = [round(m0 / qu), round(m1 / qu), round(m2 / qu)]
+            c = cent[p]
+            d0, d1, d2 = m0 - c[0], m1 - c[1], m2 - c[2]
+            w1 = sqrt(d0 * d0 + d1 * d1 + d2 * d2)
+            c = cent[q]
+            d0, d1, d2 = m0 - c[0], m1 - c[1], m2 - c[2]
+            w2 = sqrt(d0 * d0 + d1 * d1 + d2 * d2)
+            adj[p].append((q, bar, mid, w1, w2, m))
+            adj[q].append((p, bar, mid, w2, w1, m))
+
+    def _build_arrays(self, ctx: _Context, pc: _Pieces):
+        """The graph with array operations, for large units (plain loops cost more there)."""
         V = pc.V
-        self.V = V
         pieces = pc.pieces
         npieces = len(pieces)
         merge = ctx.merge
         cuts = pc.cuts
         touch_p, touch_k = [], []  # (piece, intersection) contact pairs, as arrays
-        adj: List[list] = [[] for _ in range(npieces)]
-        self.adj = adj
-        self.reached = [False] * npieces
-        self.dist = [math.inf] * npieces
-        self._comp = None
-        self._pairs = (np.zeros(0, dtype=np.int64), np.zeros(0, dtype=np.int64))
-        if not npieces:
-            self.cent = []
-            self.touch = []
-            return
+        adj = self.adj
         # every piece edge as arrays: piece, ends (a -> b as wound)
         L = np.array([len(p[0]) for p in pieces], dtype=np.int64)
         E = int(L.sum())
@@ -1828,7 +1961,6 @@ class _Graph:
         p, q = epi[ex], epi[ey]
         keep = p != q
         ex, p, q = ex[keep], p[keep], q[keep]
-        self._pairs = (p, q)
         # cut label of every edge (-1: none) and the pieces' centroids, summed vertex by
         # vertex in order as _centroid does (add.accumulate is sequential along its axis;
         # + 0.0 as Python's sum, which starts from 0)
@@ -1842,8 +1974,7 @@ class _Graph:
         else:
             acc = np.zeros((0, 3))
         C = acc / L[:, None]
-        self.cent = C.tolist()  # per piece: centroid [x, y, z] (for the seeds)
-        self._pieces = pieces
+        self.cent = [tuple(c) for c in C.tolist()]  # per piece: centroid (x, y, z) (for the seeds)
         if cuts:
             UT, T0, T1 = cuts.ut_arr, cuts.t0_arr, cuts.t1_arr
 
@@ -1985,10 +2116,21 @@ class _Graph:
     @property
     def comp(self) -> List[int]:
         """Connected component of each piece over all edges, barriers included (G6); labels
-        only tell the components apart."""
+        only tell the components apart (each is its smallest piece, as _components gives)."""
         if self._comp is None:
-            p, q = self._pairs
-            self._comp = _components(len(self.adj), p, q).tolist()
+            adj = self.adj
+            comp = [-1] * len(adj)
+            for s in range(len(adj)):  # s: the smallest piece not reached yet
+                if comp[s] >= 0:
+                    continue
+                comp[s] = s
+                stack = [s]
+                while stack:
+                    for e in adj[stack.pop()]:
+                        if comp[e[0]] < 0:
+                            comp[e[0]] = s
+                            stack.append(e[0])
+            self._comp = comp
         return self._comp
 
 

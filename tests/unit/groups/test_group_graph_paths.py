@@ -1,0 +1,115 @@
+"""The piece graph's two constructions (_Graph._build_loops, _build_arrays) agree exactly.
+
+A unit's graph is built with plain loops up to ``_GRAPH_LOOPS_MAX`` pieces and with array
+operations above (G5, G6, G8): both must give the same adjacency (neighbour, barrier,
+midpoint, step lengths, midpoint in quanta, in the same order), the same contacts per
+piece, the same centroids, bit for bit, and so the same components. Every graph made while
+bounding random trees and the benchmark scene is built both ways and compared.
+"""
+
+import os
+import random
+import sys
+
+import numpy as np
+
+from FacetonWorkbench.bounding import Faceton, Group, bound
+from FacetonWorkbench.bounding import groups as G
+from FacetonWorkbench.bounding.presets import make_preset
+from FacetonWorkbench.bounding.transform import Pose, rotation_axis_angle
+
+ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)))))
+sys.path.insert(0, os.path.join(ROOT, "bench"))
+
+import bench_groups  # noqa: E402
+
+AXES = [(1, 0, 0), (-1, 0, 0), (0, 1, 0), (0, -1, 0), (0, 0, 1), (0, 0, -1)]
+
+
+def _tree(r, prefix="g", depth=1):
+    kids = []
+    for k in range(r.randint(1, 4)):
+        p = tuple(500.0 * r.randint(-6, 6) for _ in range(2)) + (500.0 * r.randint(0, 6),)
+        n = r.choice(AXES) if r.random() < 0.5 else tuple(r.uniform(-1, 1) for _ in range(3))
+        if sum(c * c for c in n) < 1e-3:
+            n = (0.0, 0.0, 1.0)
+        kids.append(Faceton(f"{prefix}f{k}", p, n))
+    if depth < 4:
+        for i in range(r.randint(0, 2)):
+            kids.append(_tree(r, f"{prefix}{i}.", depth + 1))
+    if r.randint(0, 3) == 0:
+        kind = r.choice(["dual", "triple_beam", "triple_corner", "quad_pillar", "cylinder"])
+        pos = tuple(500.0 * r.randint(-4, 4) for _ in range(2)) + (500.0 * r.randint(0, 4),)
+        params = {"scale": 300.0 * r.randint(1, 6)}
+        if kind == "cylinder":
+            params["segments"] = r.randint(3, 9)
+        kids.append(make_preset(kind, f"{prefix}p", Pose(pos, rotation_axis_angle((0, 0, 1), 15 * r.randint(0, 23))),
+                                **params))
+    return Group(prefix.rstrip(".") or "g", tuple(kids), r.choice([f.name for f in kids if isinstance(f, Faceton)]))
+
+
+def _built(ctx, pc, how):
+    gr = object.__new__(G._Graph)
+    gr.adj = [[] for _ in pc.pieces]
+    gr._comp = None
+    how(gr, ctx, pc)
+    return gr
+
+
+def _bits(x):
+    """Floats as their bits, recursively (so that 0.0 and -0.0 tell apart)."""
+    if isinstance(x, float):
+        return np.float64(x).tobytes()
+    if isinstance(x, (list, tuple)):
+        return (type(x).__name__,) + tuple(_bits(y) for y in x)
+    return x
+
+
+def _compare(monkeypatch, trees):
+    """Bound the trees, building every graph both ways; the graphs' sizes and how many had
+    barriers and contacts."""
+    sizes, rich = [], 0
+    init = G._Graph.__init__
+
+    def both(self, ctx, pc):
+        init(self, ctx, pc)
+        a = _built(ctx, pc, G._Graph._build_loops)
+        b = _built(ctx, pc, G._Graph._build_arrays)
+        assert _bits(a.adj) == _bits(b.adj)
+        # the midpoint is one list per pair (_contact_graph finds the entry across by it)
+        for p, row in enumerate(a.adj):
+            for e in row:
+                assert sum(f[2] is e[2] for f in a.adj[e[0]] if f[0] == p) == 1
+        assert _bits(a.touch) == _bits(b.touch)
+        assert _bits(a.cent) == _bits(b.cent)
+        assert a.comp == b.comp
+        # the components are labelled as _components labels them (smallest piece)
+        p = np.array([q for q, row in enumerate(a.adj) for _ in row], dtype=np.int64)
+        q = np.array([e[0] for row in a.adj for e in row], dtype=np.int64)
+        assert a.comp == G._components(len(a.adj), p, q).tolist()
+        sizes.append(len(pc.pieces))
+        nonlocal rich
+        rich += any(e[1] for row in a.adj for e in row) and any(a.touch)
+
+    monkeypatch.setattr(G._Graph, "__init__", both)
+    for t in trees:
+        try:
+            bound(t)
+        except ValueError:
+            pass
+    return sizes, rich
+
+
+def test_random_trees_small_and_large(monkeypatch):
+    trees = [Group("root", _tree(random.Random(4000 + k)).children) for k in range(40)]
+    sizes, rich = _compare(monkeypatch, trees)
+    assert len(sizes) > 50 and rich > 20
+    assert max(sizes) > G._GRAPH_LOOPS_MAX  # both paths are in use in bounding
+
+
+def test_bench_scene_without_passive_faces(monkeypatch):
+    """Every face worked on: the house's units reach hundreds of pieces."""
+    monkeypatch.setattr(G, "PASSIVE", False)
+    plain, groups = bench_groups.scene()
+    sizes, rich = _compare(monkeypatch, [Group("house", tuple(plain) + tuple(groups))])
+    assert max(sizes) > 2 * G._GRAPH_LOOPS_MAX and rich > 5

@@ -2134,60 +2134,18 @@ class _Graph:
         return self._comp
 
 
-def _holds(q, pts, n, c):
-    """Whether the point ``q`` (in the polygon's plane) passes the inside test of
-    :func:`_point_poly_dist` with :func:`_inward`'s normals (centroid ``c``), decided from
-    the normals before they are normalised; None when a sign is too close to call.
-
-    ``_inward`` divides each edge's normal w by +-|w| (the sign from the centroid); the
-    test is the sign of (w / +-|w|) . (q - a). Computed without the division, w . (q - a)
-    has the same sign whenever it exceeds 1e-12 times the sum of its terms' magnitudes
-    (the rounding of either way is within a few 1e-16 of that sum), so the test gives the
-    same answer as with the normalised w, at a third of the cost (no sqrt, no division)."""
-    n0, n1, n2 = n
-    c0, c1, c2 = c
-    q0, q1, q2 = q
-    sure = True
-    for p, r in zip(pts, pts[1:] + pts[:1]):
-        p0, p1, p2 = p
-        e0, e1, e2 = r[0] - p0, r[1] - p1, r[2] - p2
-        w0, w1, w2 = n1 * e2 - n2 * e1, n2 * e0 - n0 * e2, n0 * e1 - n1 * e0  # n x (r - p)
-        ww = w0 * w0 + w1 * w1 + w2 * w2
-        if ww == 0.0:
-            continue  # (_inward leaves the edge out)
-        flip = w0 * (c0 - p0) + w1 * (c1 - p1) + w2 * (c2 - p2) < 0
-        a0, a1, a2 = w0 * (q0 - p0), w1 * (q1 - p1), w2 * (q2 - p2)
-        s = a0 + a1 + a2
-        size = abs(a0) + abs(a1) + abs(a2)
-        if ww > 1e-200 and size > 1e-150 and abs(s) > 1e-12 * size:
-            if (s > 0) == flip:
-                return False  # surely outside this edge
-        else:
-            sure = False
-    return True if sure else None
-
-
-def _point_poly_dist(p, pts, n, inward=None, c=None) -> float:
+def _point_poly_dist(p, pts, n, inward=None) -> float:
     """Distance from ``p`` to the convex polygon ``pts`` (in the plane with normal ``n``);
-    ``inward``: the polygon's :func:`_inward` when the caller has it, else ``c``: the
-    polygon's :func:`_centroid` when the caller has it (:func:`_holds` then mostly decides
-    without the inward normals)."""
+    ``inward``: the polygon's :func:`_inward` when the caller has it."""
     h = _dot(_sub(p, pts[0]), n)
     q = (p[0] - n[0] * h, p[1] - n[1] * h, p[2] - n[2] * h)
-    inside = None
-    if inward is None and c is not None:
-        inside = _holds(q, pts, n, c)
-    if inside is None:
-        if inward is None:
-            inward = _inward(pts, n)
-        q0, q1, q2 = q
-        for a, w in inward:  # inside every edge's half-plane: the distance to the plane
-            if not w[0] * (q0 - a[0]) + w[1] * (q1 - a[1]) + w[2] * (q2 - a[2]) >= 0:
-                inside = False
-                break
-        else:
-            inside = True
-    if inside:
+    if inward is None:
+        inward = _inward(pts, n)
+    q0, q1, q2 = q
+    for a, w in inward:  # inside every edge's half-plane: the distance to the plane
+        if not w[0] * (q0 - a[0]) + w[1] * (q1 - a[1]) + w[2] * (q2 - a[2]) >= 0:
+            break
+    else:
         return abs(h)
     best = math.inf
     m = len(pts)
@@ -2212,10 +2170,10 @@ def _seeds(ctx: _Context, U: _Unit, pc: _Pieces, gr: _Graph):
     tol = ctx.merge
 
     inw = pc._inw  # inward normals per piece, where splitting computed them
-    cent = gr.cent
 
     def dist(p, pi, n):
-        return _point_poly_dist(p, [V[i] for i in pc.pieces[pi][0]], n, inw.get(pi), cent[pi])
+        # (the inward normals are not kept for later: splitting seldom asks for these pieces')
+        return _point_poly_dist(p, [V[i] for i in pc.pieces[pi][0]], n, inw.get(pi))
 
     def piece_of(f, cand):
         """The piece holding the faceton's point, else the nearest one (ties: lowest index)."""

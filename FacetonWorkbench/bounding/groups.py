@@ -1854,6 +1854,8 @@ class _Graph:
                         if abs(x0 * n0 + x2 * n2 + x1 * n1 - d) <= merge and \
                                 abs(pb[0] * n0 + pb[2] * n2 + pb[1] * n1 - d) <= merge:
                             ks += g
+                    if not ks:
+                        continue
                 else:
                     continue
                 over = []
@@ -2261,7 +2263,7 @@ def _flood(ctx: _Context, units, sides, graphs, cuts, seeds=None) -> bool:
                 if bar is None:
                     push(heap, (dm + w2, qj))
                 else:
-                    push(fronts, ((int(round(dm / q)), mq, rank, u, qj), qj, bar, dm, mid, w2))
+                    push(fronts, ((round(dm / q), mq, rank, u, qj), qj, bar, dm, mid, w2))
 
     try:
         for u in (0, 1):
@@ -2272,7 +2274,7 @@ def _flood(ctx: _Context, units, sides, graphs, cuts, seeds=None) -> bool:
             gr = graphs[u]
             if gr.reached[qj]:
                 continue
-            if any(k in arrived[1 - u] for k in bar):
+            if not arrived[1 - u].isdisjoint(bar):
                 closed += 1
                 continue  # closed intersection
             opened += 1

@@ -2193,27 +2193,36 @@ def _seeds(ctx: _Context, U: _Unit, pc: _Pieces, gr: _Graph):
         return min(cand, key=lambda pi: (dist(p, pi, n), pi))
 
     seeds = []
-    for f in U.kernels:
-        cand = by_owner.get(f)
-        if cand:
-            pi = piece_of(f, cand)
-            seeds.append((_norm(_sub(ctx.Pt[f], gr.centroid(pi))), pi))
+    for f in [f for f in U.kernels if f in by_owner]:  # (the loose unit has ~100 kernels)
+        pi = piece_of(f, by_owner[f])
+        seeds.append((_norm(_sub(ctx.Pt[f], gr.centroid(pi))), pi))
     if not U.loose:
         gcomp = gr.comp
         seeded = {gcomp[pi] for _, pi in seeds}
-        kp = ctx.P[U.kernels[0]]
         comps: Dict[int, set] = defaultdict(set)
         for pi, p in enumerate(pc.pieces):
-            comps[gcomp[pi]].add(U.owner[p[3]])
-        for comp in sorted(comps, key=lambda c: min(int(ctx.rank[o]) for o in comps[c])):
-            if comp in seeded:
-                continue
-            f = min(comps[comp], key=lambda o: (int(round(float(np.linalg.norm(ctx.P[o] - kp)) / ctx.quantum)),
-                                               int(ctx.rank[o])))
+            comps[gcomp[pi]].add(owner[p[3]])
+        rest = [c for c in comps if c not in seeded]
+        if not rest:
+            return seeds
+        kp = ctx.P[U.kernels[0]]
+        rank = ctx.rank
+        gaps: Dict[int, float] = {}
+
+        def gap(o):
+            """|P[o] - kp| as np.linalg.norm computes it (the square root of BLAS's dot),
+            without its checks; once per faceton."""
+            g = gaps.get(o)
+            if g is None:
+                v = ctx.P[o] - kp
+                g = gaps[o] = math.sqrt(v.dot(v))
+            return g
+
+        for comp in sorted(rest, key=lambda c: min(int(rank[o]) for o in comps[c])):
+            f = min(comps[comp], key=lambda o: (int(round(gap(o) / ctx.quantum)), int(rank[o])))
             cand = [q for q in by_owner[f] if gcomp[q] == comp]
             pi = piece_of(f, cand)
-            p = tuple(ctx.P[f].tolist())
-            seeds.append((float(np.linalg.norm(ctx.P[f] - kp)) + _norm(_sub(p, gr.centroid(pi))), pi))
+            seeds.append((gap(f) + _norm(_sub(ctx.Pt[f], gr.centroid(pi))), pi))
     return seeds
 
 

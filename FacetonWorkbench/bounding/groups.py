@@ -1822,7 +1822,7 @@ class _Graph:
                     planes[key // no] = [pl]
                 else:
                     fl.append(pl)
-        met: Dict[int, tuple] = {}  # cut edge key -> (its line's cuts, those it overlaps)
+        met: Dict[int, tuple] = {}  # edge key -> (the cuts it was tested with, those it overlaps)
         cent = []
         for pi, pce in enumerate(pieces):
             ids, labs = pce[0], pce[1]
@@ -1850,7 +1850,8 @@ class _Graph:
                 elif fpl:  # an original edge: the intersections of its face whose plane holds it
                     ks = []
                     for n0, n1, n2, d, g in fpl:
-                        # (the products summed as einsum sums them over 3 components)
+                        # (summed as _build_arrays' einsum('ij,ij->i') sums 3 products:
+                        # (x0 n0 + x2 n2) + x1 n1, checked bit for bit)
                         if abs(x0 * n0 + x2 * n2 + x1 * n1 - d) <= merge and \
                                 abs(pb[0] * n0 + pb[2] * n2 + pb[1] * n1 - d) <= merge:
                             ks += g

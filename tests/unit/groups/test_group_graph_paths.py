@@ -113,3 +113,15 @@ def test_bench_scene_without_passive_faces(monkeypatch):
     plain, groups = bench_groups.scene()
     sizes, rich = _compare(monkeypatch, [Group("house", tuple(plain) + tuple(groups))])
     assert max(sizes) > 2 * G._GRAPH_LOOPS_MAX and rich > 5
+
+
+def test_einsum_sums_three_products_as_the_loops_do():
+    """The loops test a vertex against a plane as (x0 n0 + x2 n2) + x1 n1: the order in which
+    _build_arrays' einsum('ij,ij->i') sums three products (unlike the plain left-to-right
+    sum, which differs in the last bit for about a third of the rows)."""
+    rng = np.random.default_rng(1)
+    for m in (1, 3, 8, 33, 1000):
+        x = rng.normal(size=(m, 3)) * 1000.0
+        n = rng.normal(size=(m, 3))
+        got = np.einsum("ij,ij->i", x, n).tolist()
+        assert got == [a[0] * b[0] + a[2] * b[2] + a[1] * b[1] for a, b in zip(x.tolist(), n.tolist())]

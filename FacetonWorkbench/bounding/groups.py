@@ -2175,7 +2175,8 @@ def _seeds(ctx: _Context, U: _Unit, pc: _Pieces, gr: _Graph):
     inw = pc._inw  # inward normals per piece, where splitting computed them
 
     def dist(p, pi, n):
-        # (the inward normals are not kept for later: splitting seldom asks for these pieces')
+        # (inward normals computed here go to no cache: storing them cost more than the few
+        # later splits asking for these polygons saved)
         return _point_poly_dist(p, [V[i] for i in pc.pieces[pi][0]], n, inw.get(pi))
 
     def piece_of(f, cand):

@@ -2175,8 +2175,8 @@ def _seeds(ctx: _Context, U: _Unit, pc: _Pieces, gr: _Graph):
     inw = pc._inw  # inward normals per piece, where splitting computed them
 
     def dist(p, pi, n):
-        # (inward normals computed here go to no cache: storing them cost more than the few
-        # later splits asking for these polygons saved)
+        # (inward normals computed here are not kept in the unit's cache: later splits ask
+        # for few of these polygons, 8 of 140 in the benchmark)
         return _point_poly_dist(p, [V[i] for i in pc.pieces[pi][0]], n, inw.get(pi))
 
     def piece_of(f, cand):

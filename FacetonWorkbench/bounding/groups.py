@@ -1086,7 +1086,7 @@ class _Pieces:
         place, ``neg`` appended; both go to ``out`` (the face's pieces, in order)."""
         V, box, pieces = self.V, self.box, self.pieces
         pieces[pi] = [pos[0], pos[1], pos[2], fi]
-        del self._inw[pi]
+        self._inw.pop(pi, None)
         box[pi] = _bbox([V[i] for i in pos[0]])
         out.append(pi)
         pieces.append([neg[0], neg[1], neg[2], fi])
@@ -1108,12 +1108,18 @@ class _Pieces:
         ``ks``, in that order: each cut splits the pieces that its S enters.
 
         One call per face (not per cut): the loop invariants are looked up once, and a
-        piece is skipped as soon as its box misses S or lies on one side of the plane."""
-        half = 0.5 * self.ctx.eps
+        piece is skipped as soon as its box misses S or lies on one side of the plane.
+        The tests of :meth:`_entered` are inlined (plain Python on a few vertices, where a
+        call per piece costs as much as the arithmetic), with the inward normals and the
+        entering test in one pass (:func:`_inward_enters`)."""
+        eps, merge = self.ctx.eps, self.ctx.merge
+        half = 0.5 * eps
         cuts, cn, cd, slo, shi, cut_src = self.cuts, self.cn, self.cd, self.slo, self.shi, self.cut_src
-        box, pieces, split = self.box, self.pieces, self._split
+        box, pieces, split, replace, V, inw = self.box, self.pieces, self._split, self._replace, self.V, self._inw
         for k in ks:
             c = cuts[k]
+            A, B = c.A, c.B
+            ab = _norm(_sub(B, A))
             n = cn[k]
             n0, n1, n2 = n
             d = cd[k]
@@ -1136,13 +1142,25 @@ class _Pieces:
                 if sc + r <= half or sc - r >= -half:
                     out.append(pi)
                     continue
-                s = self._entered(pi, n0, n1, n2, d, c.A, c.B, fn)
-                if s is None:
+                piece = pieces[pi]
+                ids = piece[0]
+                pts = [V[i] for i in ids]
+                s = [v0 * n0 + v1 * n1 + v2 * n2 - d for v0, v1, v2 in pts]
+                if max(s) <= eps or min(s) >= -eps:
                     out.append(pi)
                     continue
-                ids, labs, srcs, _ = pieces[pi]
-                pos, neg = split(ids, labs, srcs, s, n, d, k, cut_src[k])
-                self._replace(pi, fi, pos, neg, out)
+                w = inw.get(pi)
+                if w is not None:
+                    entered = _enters_inward(w, A, B, merge, ab)
+                else:
+                    entered, w = _inward_enters(pts, fn, A, B, merge, ab)
+                if not entered:
+                    if w is not None:  # (a piece entered is split: its normals would go)
+                        inw[pi] = w
+                    out.append(pi)
+                    continue
+                pos, neg = split(ids, piece[1], piece[2], s, n, d, k, cut_src[k])
+                replace(pi, fi, pos, neg, out)
             by_face[fi] = out
 
     def _vertex(self, lab, k, a, b, sa, sb, n, d):
@@ -1215,8 +1233,14 @@ class _Pieces:
         line), so that each piece edge on the line lies within one S or outside all.
         ``edges``: the (order, piece, edge index) of the cut edges of ``g``, in order."""
         merge = self.ctx.merge
-        u0, u1, u2 = self.cuts[g[0]].ut
-        ends = sorted(t for k in g for t in (self.cuts[k].t0, self.cuts[k].t1))
+        cuts = self.cuts
+        c = cuts[g[0]]
+        u0, u1, u2 = c.ut
+        if len(g) == 1:
+            t0, t1 = c.t0, c.t1
+            ends = (t0, t1) if t0 <= t1 else (t1, t0)
+        else:
+            ends = sorted(t for k in g for t in (cuts[k].t0, cuts[k].t1))
         uniq = []
         for t in ends:
             if not uniq or t - uniq[-1] > merge:
@@ -1229,16 +1253,25 @@ class _Pieces:
             pb = V[ids[i + 1] if i + 1 < len(ids) else ids[0]]
             ta = pa[0] * u0 + pa[1] * u1 + pa[2] * u2
             tb = pb[0] * u0 + pb[1] * u1 + pb[2] * u2
-            lo, hi = (ta, tb) if ta < tb else (tb, ta)
-            # the ends with lo + merge < t < hi - merge (uniq is sorted)
-            for t in uniq[bisect_right(uniq, lo + merge):bisect_left(uniq, hi - merge)]:
+            lo, hi = (ta + merge, tb - merge) if ta < tb else (tb + merge, ta - merge)
+            # the ends with lo < t < hi, in order (uniq is sorted; a few ends: no bisection)
+            for t in uniq:
+                if t <= lo:
+                    continue
+                if t >= hi:
+                    break
                 key = (lab, "end", int(round(t / merge)))
                 if key in cache:
                     continue
                 # a vertex already made on this line there (by a crossing cut) is
                 # inserted into this edge by _insert_breaks
-                br = breaks.get(lab, ())
-                if any(abs(V[x][0] * u0 + V[x][1] * u1 + V[x][2] * u2 - t) <= merge for x in br):
+                near = False
+                for x in breaks.get(lab, ()):
+                    v = V[x]
+                    if abs(v[0] * u0 + v[1] * u1 + v[2] * u2 - t) <= merge:
+                        near = True
+                        break
+                if near:
                     continue
                 w = (t - ta) / (tb - ta)
                 x = (pa[0] + (pb[0] - pa[0]) * w, pa[1] + (pb[1] - pa[1]) * w,
@@ -1273,36 +1306,45 @@ class _Pieces:
             return
         V = self.V
         merge = self.ctx.merge
-        # per line: direction, tolerance, (position, vertex) of its vertices sorted, and
-        # the positions alone (for bisection)
+        # per line: direction, tolerance, (position, vertex) of its vertices sorted, the
+        # positions alone (for bisection), and its vertex when it has only one (most lines:
+        # an edge split once, whose two parts end at that vertex, is then passed at once)
         info = {}
         for lab, br in breaks.items():
             u = self._direction(lab)
             u0, u1, u2 = u
-            proj = sorted([(V[x][0] * u0 + V[x][1] * u1 + V[x][2] * u2, x) for x in br])
-            info[lab] = (u, merge * _norm(u), proj, [tx for tx, _ in proj])
-        keys = breaks.keys()
+            if len(br) == 1:
+                x = br[0]
+                v = V[x]
+                tx = v[0] * u0 + v[1] * u1 + v[2] * u2
+                info[lab] = (u0, u1, u2, merge * _norm(u), [(tx, x)], [tx], x)
+            else:
+                proj = sorted([(V[x][0] * u0 + V[x][1] * u1 + V[x][2] * u2, x) for x in br])
+                info[lab] = (u0, u1, u2, merge * _norm(u), proj, [tx for tx, _ in proj], -1)
+        get = info.get
         inw = self._inw
         mm = merge * merge
         for pi, piece in enumerate(self.pieces):
-            ids, labs, srcs, fi = piece
-            if keys.isdisjoint(labs):
-                continue
+            ids, labs = piece[0], piece[1]
             m = len(ids)
-            add = None  # edge index -> vertices to put into it, in order from its start
+            add = None  # (edge index, vertices to put into it in order from its start)
             for i in range(m):
-                inf = info.get(labs[i])
+                inf = get(labs[i])
                 if inf is None:
                     continue
+                u0, u1, u2, tol, proj, ts, solo = inf
                 a = ids[i]
                 b = ids[i + 1] if i + 1 < m else ids[0]
-                (u0, u1, u2), tol, proj, ts = inf
+                if solo == a or solo == b:
+                    continue  # the line's only vertex ends this edge
                 pa, pb = V[a], V[b]
                 ta = pa[0] * u0 + pa[1] * u1 + pa[2] * u2
                 tb = pb[0] * u0 + pb[1] * u1 + pb[2] * u2
-                lo, hi = (ta, tb) if ta < tb else (tb, ta)
                 # the vertices with lo + tol < position < hi - tol, in order along the line
-                j0, j1 = bisect_right(ts, lo + tol), bisect_left(ts, hi - tol)
+                if ta < tb:
+                    j0, j1 = bisect_right(ts, ta + tol), bisect_left(ts, tb - tol)
+                else:
+                    j0, j1 = bisect_right(ts, tb + tol), bisect_left(ts, ta - tol)
                 if j0 >= j1:
                     continue
                 inner = [(tx, x) for tx, x in proj[j0:j1]
@@ -1318,21 +1360,19 @@ class _Pieces:
                         continue  # one vertex per place
                     put.append(x)
                     last = tx
-                if add is None:
-                    add = {}
-                add[i] = put
+                if put:
+                    if add is None:
+                        add = []
+                    add.append((i, put))
             if add is None:
                 continue
-            n_ids, n_labs, n_src = [], [], []
-            for i in range(m):
-                n_ids.append(ids[i]); n_labs.append(labs[i]); n_src.append(srcs[i])
-                put = add.get(i)
-                if put:
-                    lab, sr = labs[i], srcs[i]
-                    for x in put:
-                        n_ids.append(x); n_labs.append(lab); n_src.append(sr)
-            if len(n_ids) != m:
-                inw.pop(pi, None)  # the polygon has new vertices: its edges changed
+            srcs = piece[2]
+            n_ids, n_labs, n_src = ids[:], labs[:], srcs[:]
+            for i, put in reversed(add):  # from the last edge, so that the indices hold
+                n_ids[i + 1:i + 1] = put
+                n_labs[i + 1:i + 1] = [labs[i]] * len(put)
+                n_src[i + 1:i + 1] = [srcs[i]] * len(put)
+            inw.pop(pi, None)  # the polygon has new vertices: its edges changed
             piece[0], piece[1], piece[2] = n_ids, n_labs, n_src
 
 
@@ -1353,8 +1393,9 @@ def _enters(pts, normal, A, B, merge) -> bool:
     return _enters_inward(_inward(pts, normal), A, B, merge)
 
 
-def _enters_inward(inward, A, B, merge) -> bool:
-    """:func:`_enters` for a polygon given by its edges' inward normals (:func:`_inward`)."""
+def _enters_inward(inward, A, B, merge, ab=None) -> bool:
+    """:func:`_enters` for a polygon given by its edges' inward normals (:func:`_inward`);
+    ``ab``: the length of AB when the caller has it."""
     t0, t1 = 0.0, 1.0
     a0, a1, a2 = A
     b0, b1, b2 = B
@@ -1371,7 +1412,48 @@ def _enters_inward(inward, A, B, merge) -> bool:
             t1 = min(t1, (merge - x) / (y - x))
         if t1 <= t0:
             return False
-    return (t1 - t0) * _norm(_sub(B, A)) > merge
+    return (t1 - t0) * (_norm(_sub(B, A)) if ab is None else ab) > merge
+
+
+def _inward_enters(pts, n, A, B, merge, ab):
+    """:func:`_enters_inward` of the polygon ``pts`` (normal ``n``) for the segment AB of
+    length ``ab``, computing its :func:`_inward` on the way (the same operations, so the
+    same bits): (the result, the inward normals, or None when the test stopped before the
+    last edge)."""
+    s0 = s1 = s2 = 0.0  # the centroid, as _centroid sums it
+    for p0, p1, p2 in pts:
+        s0 += p0
+        s1 += p1
+        s2 += p2
+    m = len(pts)
+    c0, c1, c2 = s0 / m, s1 / m, s2 / m
+    n0, n1, n2 = n
+    a0, a1, a2 = A
+    b0, b1, b2 = B
+    t0, t1 = 0.0, 1.0
+    out = []
+    for p, q in zip(pts, pts[1:] + pts[:1]):
+        p0, p1, p2 = p
+        e0, e1, e2 = q[0] - p0, q[1] - p1, q[2] - p2
+        w0, w1, w2 = n1 * e2 - n2 * e1, n2 * e0 - n0 * e2, n0 * e1 - n1 * e0  # n x (q - p)
+        ln = math.sqrt(w0 * w0 + w1 * w1 + w2 * w2)
+        if ln == 0.0:
+            continue
+        if w0 * (c0 - p0) + w1 * (c1 - p1) + w2 * (c2 - p2) < 0:
+            ln = -ln
+        w0, w1, w2 = w0 / ln, w1 / ln, w2 / ln
+        out.append((p, (w0, w1, w2)))
+        x = w0 * (a0 - p0) + w1 * (a1 - p1) + w2 * (a2 - p2)
+        y = w0 * (b0 - p0) + w1 * (b1 - p1) + w2 * (b2 - p2)
+        if x <= merge and y <= merge:
+            return False, None
+        if x < merge:
+            t0 = max(t0, (merge - x) / (y - x))
+        elif y < merge:
+            t1 = min(t1, (merge - x) / (y - x))
+        if t1 <= t0:
+            return False, None
+    return (t1 - t0) * ab > merge, out
 
 
 def _bound_pair(ctx: _Context, A: _Unit, B: _Unit, lines: list) -> bool:

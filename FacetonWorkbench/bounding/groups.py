@@ -932,10 +932,15 @@ class _Pieces:
         self.pieces: List[list] = []
         self.box: List[tuple] = []  # per piece: (lo, hi) corners of its bounding box
         self.face_cuts: Dict[int, List[int]] = defaultdict(list)
-        for k, c in enumerate(cuts):
-            f = c.fa if side == 0 else c.fb
-            if skip is None or f not in skip:
-                self.face_cuts[f].append(k)
+        fc = self.face_cuts
+        if cuts:  # (the cuts' faces on this side, as cut by cut c.fa or c.fb)
+            if skip is None:
+                for k, f in enumerate(cuts.face_arr[side].tolist()):
+                    fc[f].append(k)
+            else:
+                for k, f in enumerate(cuts.face_arr[side].tolist()):
+                    if f not in skip:
+                        fc[f].append(k)
         if last:
             fc = self.face_cuts
             self.face_cuts = defaultdict(list, [(f, ks) for f, ks in fc.items() if f not in last] +
@@ -944,15 +949,16 @@ class _Pieces:
         self.side = side
         self._inw: Dict[int, list] = {}  # per piece: its edges' inward normals (_inward)
         by_face: Dict[int, List[int]] = {}
-        lo_l, hi_l = U.box_lists()
         faces, fsrc = U.faces, U.src
         pieces, box = self.pieces, self.box
-        for fi in subset:
+        # the faces' boxes as tuples, converted for the subset only (a unit has many faces)
+        lo_l, hi_l = (U.flo[subset].tolist(), U.fhi[subset].tolist()) if subset else ((), ())
+        for fi, lo, hi in zip(subset, lo_l, hi_l):
             f = faces[fi]
             labs = [("e", a, b) if a < b else ("e", b, a) for a, b in zip(f, f[1:] + f[:1])]
             by_face[fi] = [len(pieces)]
             pieces.append([list(f), labs, list(fsrc[fi]), fi])
-            box.append((lo_l[fi], hi_l[fi]))
+            box.append((tuple(lo), tuple(hi)))
         # cuts of one face by one plane (several faces of the partner faceton, e.g. pieces
         # left by an earlier pair, or coplanar facetons) share a line: ``line_group[k]``
         self.line_group: Dict[int, List[int]] = {}

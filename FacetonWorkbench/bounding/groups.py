@@ -1121,11 +1121,12 @@ class _Pieces:
         eps, merge = self.ctx.eps, self.ctx.merge
         half = 0.5 * eps
         cuts, cn, cd, slo, shi, cut_src = self.cuts, self.cn, self.cd, self.slo, self.shi, self.cut_src
-        box, pieces, split, replace, V, inw = self.box, self.pieces, self._split, self._replace, self.V, self._inw
+        box, pieces, split, V, inw = self.box, self.pieces, self._split, self.V, self._inw
         for k in ks:
             c = cuts[k]
             A, B = c.A, c.B
-            ab = _norm(_sub(B, A))
+            e0, e1, e2 = B[0] - A[0], B[1] - A[1], B[2] - A[2]
+            ab = math.sqrt(e0 * e0 + e1 * e1 + e2 * e2)  # _norm(_sub(B, A))
             n = cn[k]
             n0, n1, n2 = n
             d = cd[k]
@@ -1166,7 +1167,16 @@ class _Pieces:
                     out.append(pi)
                     continue
                 pos, neg = split(ids, piece[1], piece[2], s, n, d, k, cut_src[k])
-                replace(pi, fi, pos, neg, out)
+                # (_replace, inlined)
+                pieces[pi] = [pos[0], pos[1], pos[2], fi]
+                inw.pop(pi, None)
+                xs, ys, zs = zip(*[V[i] for i in pos[0]])
+                box[pi] = ((min(xs), min(ys), min(zs)), (max(xs), max(ys), max(zs)))
+                out.append(pi)
+                out.append(len(pieces))
+                pieces.append([neg[0], neg[1], neg[2], fi])
+                xs, ys, zs = zip(*[V[i] for i in neg[0]])
+                box.append(((min(xs), min(ys), min(zs)), (max(xs), max(ys), max(zs))))
             by_face[fi] = out
 
     def _vertex(self, lab, k, a, b, sa, sb, n, d):

@@ -1363,8 +1363,19 @@ class _Pieces:
                     j0, j1 = bisect_right(ts, tb + tol), bisect_left(ts, ta - tol)
                 if j0 >= j1:
                     continue
-                inner = [(tx, x) for tx, x in proj[j0:j1]
-                         if x != a and x != b and _off_segment2(pa, pb, V[x]) <= mm]
+                # those off the edge's line by at most merge (_off_segment2, inlined)
+                e0, e1, e2 = pb[0] - pa[0], pb[1] - pa[1], pb[2] - pa[2]
+                L2 = e0 * e0 + e1 * e1 + e2 * e2
+                inner = []
+                for tx, x in proj[j0:j1]:
+                    if x == a or x == b:
+                        continue
+                    q = V[x]
+                    w0, w1, w2 = q[0] - pa[0], q[1] - pa[1], q[2] - pa[2]
+                    t = (w0 * e0 + w1 * e1 + w2 * e2) / L2 if L2 > 0 else 0.0
+                    f0, f1, f2 = w0 - e0 * t, w1 - e1 * t, w2 - e2 * t
+                    if f0 * f0 + f1 * f1 + f2 * f2 <= mm:
+                        inner.append((tx, x))
                 if not inner:
                     continue
                 if ta > tb:

@@ -1116,12 +1116,13 @@ class _Pieces:
         One call per face (not per cut): the loop invariants are looked up once, and a
         piece is skipped as soon as its box misses S or lies on one side of the plane.
         The tests of :meth:`_entered` are inlined (plain Python on a few vertices, where a
-        call per piece costs as much as the arithmetic), with the inward normals and the
-        entering test in one pass (:func:`_inward_enters`)."""
+        call per piece costs as much as the arithmetic), the entering test in one pass
+        (:func:`_enters`): the inward normals are not kept, a piece entered is split at
+        once (``_inw`` is empty here: only :meth:`_contact_split`, later, fills it)."""
         eps, merge = self.ctx.eps, self.ctx.merge
         half = 0.5 * eps
         cuts, cn, cd, slo, shi, cut_src = self.cuts, self.cn, self.cd, self.slo, self.shi, self.cut_src
-        box, pieces, split, V, inw = self.box, self.pieces, self._split, self.V, self._inw
+        box, pieces, split, V = self.box, self.pieces, self._split, self.V
         for k in ks:
             c = cuts[k]
             A, B = c.A, c.B
@@ -1156,20 +1157,12 @@ class _Pieces:
                 if max(s) <= eps or min(s) >= -eps:
                     out.append(pi)
                     continue
-                w = inw.get(pi)
-                if w is not None:
-                    entered = _enters_inward(w, A, B, merge, ab)
-                else:
-                    entered, w = _inward_enters(pts, fn, A, B, merge, ab)
-                if not entered:
-                    if w is not None:  # (a piece entered is split: its normals would go)
-                        inw[pi] = w
+                if not _enters(pts, fn, A, B, merge, ab):
                     out.append(pi)
                     continue
                 pos, neg = split(ids, piece[1], piece[2], s, n, d, k, cut_src[k])
                 # (_replace, inlined)
                 pieces[pi] = [pos[0], pos[1], pos[2], fi]
-                inw.pop(pi, None)
                 xs, ys, zs = zip(*[V[i] for i in pos[0]])
                 box[pi] = ((min(xs), min(ys), min(zs)), (max(xs), max(ys), max(zs)))
                 out.append(pi)
@@ -1413,16 +1406,52 @@ def _off_segment2(pa, pb, x) -> float:
     return f0 * f0 + f1 * f1 + f2 * f2
 
 
-def _enters(pts, normal, A, B, merge) -> bool:
+def _enters(pts, normal, A, B, merge, ab=None) -> bool:
     """True when the segment AB runs through the interior of the convex polygon ``pts``
     over more than ``merge`` (clipped against every edge's inward half-plane, shrunk by
-    ``merge`` so that a segment along the boundary does not count)."""
-    return _enters_inward(_inward(pts, normal), A, B, merge)
+    ``merge`` so that a segment along the boundary does not count); ``ab``: the length of
+    AB when the caller has it.
+
+    :func:`_enters_inward` of :func:`_inward`, in one pass that stops at the edge that
+    decides (the same operations in the same order: the same result)."""
+    s0 = s1 = s2 = 0.0  # the centroid, as _centroid sums it
+    for p0, p1, p2 in pts:
+        s0 += p0
+        s1 += p1
+        s2 += p2
+    m = len(pts)
+    c0, c1, c2 = s0 / m, s1 / m, s2 / m
+    n0, n1, n2 = normal
+    a0, a1, a2 = A
+    b0, b1, b2 = B
+    t0, t1 = 0.0, 1.0
+    for p, q in zip(pts, pts[1:] + pts[:1]):
+        p0, p1, p2 = p
+        # the edge's inward normal w (_inward)
+        e0, e1, e2 = q[0] - p0, q[1] - p1, q[2] - p2
+        w0, w1, w2 = n1 * e2 - n2 * e1, n2 * e0 - n0 * e2, n0 * e1 - n1 * e0  # n x (q - p)
+        ln = math.sqrt(w0 * w0 + w1 * w1 + w2 * w2)
+        if ln == 0.0:
+            continue
+        if w0 * (c0 - p0) + w1 * (c1 - p1) + w2 * (c2 - p2) < 0:
+            ln = -ln
+        w0, w1, w2 = w0 / ln, w1 / ln, w2 / ln
+        # AB clipped by its half-plane (_enters_inward)
+        x = w0 * (a0 - p0) + w1 * (a1 - p1) + w2 * (a2 - p2)
+        y = w0 * (b0 - p0) + w1 * (b1 - p1) + w2 * (b2 - p2)
+        if x <= merge and y <= merge:
+            return False
+        if x < merge:
+            t0 = max(t0, (merge - x) / (y - x))
+        elif y < merge:
+            t1 = min(t1, (merge - x) / (y - x))
+        if t1 <= t0:
+            return False
+    return (t1 - t0) * (_norm(_sub(B, A)) if ab is None else ab) > merge
 
 
-def _enters_inward(inward, A, B, merge, ab=None) -> bool:
-    """:func:`_enters` for a polygon given by its edges' inward normals (:func:`_inward`);
-    ``ab``: the length of AB when the caller has it."""
+def _enters_inward(inward, A, B, merge) -> bool:
+    """:func:`_enters` for a polygon given by its edges' inward normals (:func:`_inward`)."""
     t0, t1 = 0.0, 1.0
     a0, a1, a2 = A
     b0, b1, b2 = B
@@ -1439,48 +1468,7 @@ def _enters_inward(inward, A, B, merge, ab=None) -> bool:
             t1 = min(t1, (merge - x) / (y - x))
         if t1 <= t0:
             return False
-    return (t1 - t0) * (_norm(_sub(B, A)) if ab is None else ab) > merge
-
-
-def _inward_enters(pts, n, A, B, merge, ab):
-    """:func:`_enters_inward` of the polygon ``pts`` (normal ``n``) for the segment AB of
-    length ``ab``, computing its :func:`_inward` on the way (the same operations, so the
-    same bits): (the result, the inward normals, or None when the test stopped before the
-    last edge)."""
-    s0 = s1 = s2 = 0.0  # the centroid, as _centroid sums it
-    for p0, p1, p2 in pts:
-        s0 += p0
-        s1 += p1
-        s2 += p2
-    m = len(pts)
-    c0, c1, c2 = s0 / m, s1 / m, s2 / m
-    n0, n1, n2 = n
-    a0, a1, a2 = A
-    b0, b1, b2 = B
-    t0, t1 = 0.0, 1.0
-    out = []
-    for p, q in zip(pts, pts[1:] + pts[:1]):
-        p0, p1, p2 = p
-        e0, e1, e2 = q[0] - p0, q[1] - p1, q[2] - p2
-        w0, w1, w2 = n1 * e2 - n2 * e1, n2 * e0 - n0 * e2, n0 * e1 - n1 * e0  # n x (q - p)
-        ln = math.sqrt(w0 * w0 + w1 * w1 + w2 * w2)
-        if ln == 0.0:
-            continue
-        if w0 * (c0 - p0) + w1 * (c1 - p1) + w2 * (c2 - p2) < 0:
-            ln = -ln
-        w0, w1, w2 = w0 / ln, w1 / ln, w2 / ln
-        out.append((p, (w0, w1, w2)))
-        x = w0 * (a0 - p0) + w1 * (a1 - p1) + w2 * (a2 - p2)
-        y = w0 * (b0 - p0) + w1 * (b1 - p1) + w2 * (b2 - p2)
-        if x <= merge and y <= merge:
-            return False, None
-        if x < merge:
-            t0 = max(t0, (merge - x) / (y - x))
-        elif y < merge:
-            t1 = min(t1, (merge - x) / (y - x))
-        if t1 <= t0:
-            return False, None
-    return (t1 - t0) * ab > merge, out
+    return (t1 - t0) * _norm(_sub(B, A)) > merge
 
 
 def _bound_pair(ctx: _Context, A: _Unit, B: _Unit, lines: list) -> bool:

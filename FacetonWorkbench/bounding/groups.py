@@ -1412,8 +1412,11 @@ def _enters(pts, normal, A, B, merge, ab=None) -> bool:
     ``merge`` so that a segment along the boundary does not count); ``ab``: the length of
     AB when the caller has it.
 
-    :func:`_enters_inward` of :func:`_inward`, in one pass that stops at the edge that
-    decides (the same operations in the same order: the same result)."""
+    :func:`_enters_inward` of :func:`_inward`, in one pass that stops at the first edge
+    that decides, with the same operations per edge. The result does not depend on the
+    order of the edges (False when one edge has A and B outside, else the length of AB
+    between the largest entry and the smallest exit decides), so the edges are taken from
+    the closing one (last vertex -> first) on, without rotating the list."""
     s0 = s1 = s2 = 0.0  # the centroid, as _centroid sums it
     for p0, p1, p2 in pts:
         s0 += p0
@@ -1425,8 +1428,10 @@ def _enters(pts, normal, A, B, merge, ab=None) -> bool:
     a0, a1, a2 = A
     b0, b1, b2 = B
     t0, t1 = 0.0, 1.0
-    for p, q in zip(pts, pts[1:] + pts[:1]):
+    p = pts[-1]
+    for q in pts:
         p0, p1, p2 = p
+        p = q
         # the edge's inward normal w (_inward)
         e0, e1, e2 = q[0] - p0, q[1] - p1, q[2] - p2
         w0, w1, w2 = n1 * e2 - n2 * e1, n2 * e0 - n0 * e2, n0 * e1 - n1 * e0  # n x (q - p)
@@ -1442,9 +1447,13 @@ def _enters(pts, normal, A, B, merge, ab=None) -> bool:
         if x <= merge and y <= merge:
             return False
         if x < merge:
-            t0 = max(t0, (merge - x) / (y - x))
+            t = (merge - x) / (y - x)
+            if t > t0:  # t0 = max(t0, t)
+                t0 = t
         elif y < merge:
-            t1 = min(t1, (merge - x) / (y - x))
+            t = (merge - x) / (y - x)
+            if t < t1:  # t1 = min(t1, t)
+                t1 = t
         if t1 <= t0:
             return False
     return (t1 - t0) * (_norm(_sub(B, A)) if ab is None else ab) > merge

@@ -966,9 +966,9 @@ class _Pieces:
         # ceilings of a row of rooms) cut along one line and make one vertex per edge
         if cuts:
             pkey, Nt, Dl = ctx.plane_keys()
-            self.pk = [pkey[o] for o in other_owner]
-            self.cn = [Nt[o] for o in other_owner]   # cutting plane n . x = d per cut
-            self.cd = [Dl[o] for o in other_owner]
+            self.pk = list(map(pkey.__getitem__, other_owner))
+            self.cn = list(map(Nt.__getitem__, other_owner))   # cutting plane n . x = d per cut
+            self.cd = list(map(Dl.__getitem__, other_owner))
             self.slo, self.shi = cuts.slo, cuts.shi  # box of S, grown by merge
         else:
             self.pk = []
@@ -992,6 +992,7 @@ class _Pieces:
                         ks[:] = head + tail
                 else:
                     ks.sort(key=ckey)
+        pk, line_group = self.pk, self.line_group
         for fi, ks in list(self.face_cuts.items()):
             if not ks:
                 continue
@@ -999,22 +1000,28 @@ class _Pieces:
                 ks.sort(key=ckey)
             fn = Nt[owner[fi]]
             self._apply(fi, ks, by_face, fn)
-            groups: Dict[int, List[int]] = defaultdict(list)
+            groups: Dict[tuple, List[int]] = {}  # cuts by plane (line), in cut order
             for k in ks:
-                groups[self.pk[k]].append(k)
-            # the cut edges of the face's pieces by cut, in piece and edge order
-            on_cut: Dict[int, list] = defaultdict(list)
-            ce = [(pi, i, lab[1]) for pi in by_face[fi] for i, lab in enumerate(pieces[pi][1])
-                  if lab[0] == "k"]
-            for r, (pi, i, k) in enumerate(ce):
-                on_cut[k].append((r, pi, i))
-            for g in groups.values():
-                for k in g:
-                    self.line_group[k] = g
-                if len(g) == 1:
-                    edges = on_cut.get(g[0], ())
+                g = groups.get(pk[k])
+                if g is None:
+                    groups[pk[k]] = [k]
                 else:
-                    edges = sorted(e for k in g for e in on_cut.get(k, ()))
+                    g.append(k)
+            # the cut edges of the face's pieces by line, in piece and edge order (the
+            # labels ("k", k) of the face's pieces are its cuts')
+            on_line: Dict[tuple, list] = {}
+            for pi in by_face[fi]:
+                for i, lab in enumerate(pieces[pi][1]):
+                    if lab[0] == "k":
+                        e = on_line.get(pk[lab[1]])
+                        if e is None:
+                            on_line[pk[lab[1]]] = [(pi, i)]
+                        else:
+                            e.append((pi, i))
+            for key, g in groups.items():
+                for k in g:
+                    line_group[k] = g
+                edges = on_line.get(key)
                 if edges:
                     self._mark_ends(g, edges)
         self.by_face = by_face
@@ -1240,7 +1247,7 @@ class _Pieces:
     def _mark_ends(self, g, edges):
         """Put a vertex on the cut edges at every end of the intersections in ``g`` (one
         line), so that each piece edge on the line lies within one S or outside all.
-        ``edges``: the (order, piece, edge index) of the cut edges of ``g``, in order."""
+        ``edges``: the (piece, edge index) of the cut edges of ``g``, in order."""
         merge = self.ctx.merge
         cuts = self.cuts
         c = cuts[g[0]]
@@ -1255,7 +1262,7 @@ class _Pieces:
             if not uniq or t - uniq[-1] > merge:
                 uniq.append(t)
         V, pieces, cache, breaks = self.V, self.pieces, self.cache, self.breaks
-        for _, pi, i in edges:
+        for pi, i in edges:
             ids, labs = pieces[pi][0], pieces[pi][1]
             lab = labs[i]
             pa = V[ids[i]]

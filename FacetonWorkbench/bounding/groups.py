@@ -1297,16 +1297,6 @@ class _Pieces:
                 cache[key] = vid
                 breaks[lab].append(vid)
 
-    def _direction(self, lab):
-        """The direction of line ``lab`` as a tuple: an original edge's ``q - p`` (the
-        subtractions numpy would do, in Python floats), or the cut's unit direction."""
-        if lab[0] == "e":
-            p, q = self.V[lab[1]], self.V[lab[2]]
-            return (float(q[0] - p[0]), float(q[1] - p[1]), float(q[2] - p[2]))
-        if lab[0] == "c":
-            return self._cdir[lab[1]]
-        return self.cuts[lab[1]].ut
-
     def _insert_breaks(self):
         """Make the pieces conforming: every vertex made on a line (an original edge or a
         cut) is inserted into every piece edge on that line that holds it strictly inside.
@@ -1322,21 +1312,29 @@ class _Pieces:
             return
         V = self.V
         merge = self.ctx.merge
-        # per line: direction, tolerance, (position, vertex) of its vertices sorted, the
-        # positions alone (for bisection), and its vertex when it has only one (most lines:
-        # an edge split once, whose two parts end at that vertex, is then passed at once)
+        # per line: direction u (an original edge's q - p, the subtractions numpy would
+        # do, in Python floats; a cut's unit direction), tolerance (merge |u|), (position,
+        # vertex) of its vertices sorted, the positions alone (for bisection), and its
+        # vertex when it has only one (most lines: an edge split once, whose two parts end
+        # at that vertex, is then passed at once)
+        cuts, cdir = self.cuts, self._cdir
         info = {}
         for lab, br in breaks.items():
-            u = self._direction(lab)
-            u0, u1, u2 = u
+            tag = lab[0]
+            if tag == "e":
+                p, q = V[lab[1]], V[lab[2]]
+                u0, u1, u2 = float(q[0] - p[0]), float(q[1] - p[1]), float(q[2] - p[2])
+            else:
+                u0, u1, u2 = cdir[lab[1]] if tag == "c" else cuts[lab[1]].ut
+            tol = merge * math.sqrt(u0 * u0 + u1 * u1 + u2 * u2)  # (_norm)
             if len(br) == 1:
                 x = br[0]
                 v = V[x]
                 tx = v[0] * u0 + v[1] * u1 + v[2] * u2
-                info[lab] = (u0, u1, u2, merge * _norm(u), [(tx, x)], [tx], x)
+                info[lab] = (u0, u1, u2, tol, [(tx, x)], [tx], x)
             else:
                 proj = sorted([(V[x][0] * u0 + V[x][1] * u1 + V[x][2] * u2, x) for x in br])
-                info[lab] = (u0, u1, u2, merge * _norm(u), proj, [tx for tx, _ in proj], -1)
+                info[lab] = (u0, u1, u2, tol, proj, [tx for tx, _ in proj], -1)
         get = info.get
         inw = self._inw
         mm = merge * merge
@@ -1344,8 +1342,8 @@ class _Pieces:
             ids, labs = piece[0], piece[1]
             m = len(ids)
             add = None  # (edge index, vertices to put into it in order from its start)
-            for i in range(m):
-                inf = get(labs[i])
+            for i, lab in enumerate(labs):
+                inf = get(lab)
                 if inf is None:
                     continue
                 u0, u1, u2, tol, proj, ts, solo = inf

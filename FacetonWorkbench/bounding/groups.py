@@ -947,7 +947,9 @@ class _Pieces:
                                          [(f, ks) for f, ks in fc.items() if f in last])
         self.cuts = cuts
         self.side = side
-        self._inw: Dict[int, list] = {}  # per piece: its edges' inward normals (_inward)
+        # per piece: its edges' inward normals (_inward), filled after the splitting where
+        # they are needed (the splitting's tests do not keep them: a piece entered is split)
+        self._inw: Dict[int, list] = {}
         by_face: Dict[int, List[int]] = {}
         faces, fsrc = U.faces, U.src
         pieces, box = self.pieces, self.box
@@ -1078,7 +1080,7 @@ class _Pieces:
     def _entered(self, pi, n0, n1, n2, d, A, B, fn):
         """Piece ``pi``'s signed vertex distances to the plane ``n . x = d`` when the plane
         cuts it (vertices beyond ``eps`` on both sides) and the segment AB runs through its
-        interior (:func:`_enters_inward`); else None."""
+        interior (:func:`_enters`); else None."""
         ids = self.pieces[pi][0]
         V = self.V
         pts = [V[i] for i in ids]
@@ -1086,11 +1088,7 @@ class _Pieces:
         eps = self.ctx.eps
         if max(s) <= eps or min(s) >= -eps:
             return None
-        inw = self._inw
-        w = inw.get(pi)
-        if w is None:
-            w = inw[pi] = self.U.inward(ids, pts, fn)
-        if not _enters_inward(w, A, B, self.ctx.merge):
+        if not _enters(pts, fn, A, B, self.ctx.merge):
             return None
         return s
 
@@ -1099,7 +1097,6 @@ class _Pieces:
         place, ``neg`` appended; both go to ``out`` (the face's pieces, in order)."""
         V, box, pieces = self.V, self.box, self.pieces
         pieces[pi] = [pos[0], pos[1], pos[2], fi]
-        self._inw.pop(pi, None)
         box[pi] = _bbox([V[i] for i in pos[0]])
         out.append(pi)
         pieces.append([neg[0], neg[1], neg[2], fi])
@@ -1124,8 +1121,7 @@ class _Pieces:
         piece is skipped as soon as its box misses S or lies on one side of the plane.
         The tests of :meth:`_entered` are inlined (plain Python on a few vertices, where a
         call per piece costs as much as the arithmetic), the entering test in one pass
-        (:func:`_enters`): the inward normals are not kept, a piece entered is split at
-        once (``_inw`` is empty here: only :meth:`_contact_split`, later, fills it)."""
+        (:func:`_enters`)."""
         eps, merge = self.ctx.eps, self.ctx.merge
         half = 0.5 * eps
         cuts, cn, cd, slo, shi, cut_src = self.cuts, self.cn, self.cd, self.slo, self.shi, self.cut_src
@@ -1336,7 +1332,6 @@ class _Pieces:
                 proj = sorted([(V[x][0] * u0 + V[x][1] * u1 + V[x][2] * u2, x) for x in br])
                 info[lab] = (u0, u1, u2, tol, proj, [tx for tx, _ in proj], -1)
         get = info.get
-        inw = self._inw
         mm = merge * merge
         for pi, piece in enumerate(self.pieces):
             ids, labs = piece[0], piece[1]
@@ -1397,7 +1392,6 @@ class _Pieces:
                 n_ids[i + 1:i + 1] = put
                 n_labs[i + 1:i + 1] = [labs[i]] * len(put)
                 n_src[i + 1:i + 1] = [srcs[i]] * len(put)
-            inw.pop(pi, None)  # the polygon has new vertices: its edges changed
             piece[0], piece[1], piece[2] = n_ids, n_labs, n_src
 
 
@@ -1417,11 +1411,11 @@ def _enters(pts, normal, A, B, merge, ab=None) -> bool:
     ``merge`` so that a segment along the boundary does not count); ``ab``: the length of
     AB when the caller has it.
 
-    :func:`_enters_inward` of :func:`_inward`, in one pass that stops at the first edge
-    that decides, with the same operations per edge. The result does not depend on the
-    order of the edges (False when one edge has A and B outside, else the length of AB
-    between the largest entry and the smallest exit decides), so the edges are taken from
-    the closing one (last vertex -> first) on, without rotating the list."""
+    One pass, each edge's inward normal computed as :func:`_inward` does, stopping at the
+    first edge that decides. The result does not depend on the order of the edges (False
+    when one edge has A and B outside, else the length of AB between the largest entry
+    and the smallest exit decides), so the edges are taken from the closing one (last
+    vertex -> first) on, without rotating the list."""
     s0 = s1 = s2 = 0.0  # the centroid, as _centroid sums it
     for p0, p1, p2 in pts:
         s0 += p0
@@ -1446,7 +1440,7 @@ def _enters(pts, normal, A, B, merge, ab=None) -> bool:
         if w0 * (c0 - p0) + w1 * (c1 - p1) + w2 * (c2 - p2) < 0:
             ln = -ln
         w0, w1, w2 = w0 / ln, w1 / ln, w2 / ln
-        # AB clipped by its half-plane (_enters_inward)
+        # AB clipped by its half-plane
         x = w0 * (a0 - p0) + w1 * (a1 - p1) + w2 * (a2 - p2)
         y = w0 * (b0 - p0) + w1 * (b1 - p1) + w2 * (b2 - p2)
         if x <= merge and y <= merge:
@@ -1462,27 +1456,6 @@ def _enters(pts, normal, A, B, merge, ab=None) -> bool:
         if t1 <= t0:
             return False
     return (t1 - t0) * (_norm(_sub(B, A)) if ab is None else ab) > merge
-
-
-def _enters_inward(inward, A, B, merge) -> bool:
-    """:func:`_enters` for a polygon given by its edges' inward normals (:func:`_inward`)."""
-    t0, t1 = 0.0, 1.0
-    a0, a1, a2 = A
-    b0, b1, b2 = B
-    for p, w in inward:
-        p0, p1, p2 = p
-        w0, w1, w2 = w
-        x = w0 * (a0 - p0) + w1 * (a1 - p1) + w2 * (a2 - p2)
-        y = w0 * (b0 - p0) + w1 * (b1 - p1) + w2 * (b2 - p2)
-        if x <= merge and y <= merge:
-            return False
-        if x < merge:
-            t0 = max(t0, (merge - x) / (y - x))
-        elif y < merge:
-            t1 = min(t1, (merge - x) / (y - x))
-        if t1 <= t0:
-            return False
-    return (t1 - t0) * _norm(_sub(B, A)) > merge
 
 
 def _bound_pair(ctx: _Context, A: _Unit, B: _Unit, lines: list) -> bool:

@@ -933,7 +933,7 @@ class _Pieces:
         self.box: List[tuple] = []  # per piece: (lo, hi) corners of its bounding box
         self.face_cuts: Dict[int, List[int]] = defaultdict(list)
         fc = self.face_cuts
-        if cuts:  # (the cuts' faces on this side, as cut by cut c.fa or c.fb)
+        if cuts:  # each face's cuts (face_arr[side]: c.fa or c.fb of every cut)
             if skip is None:
                 for k, f in enumerate(cuts.face_arr[side].tolist()):
                     fc[f].append(k)

@@ -1110,7 +1110,9 @@ class _Pieces:
             if len(self.V) == len(Va):
                 self._Va = Va
             else:
-                self._Va = np.concatenate([Va, np.array(self.V[len(Va):], dtype=float).reshape(-1, 3)])
+                new = self.V[len(Va):]  # (fromiter: faster than np.array on a list of tuples)
+                self._Va = np.concatenate([Va, np.fromiter(chain.from_iterable(new), dtype=float,
+                                                           count=3 * len(new)).reshape(-1, 3)])
         return self._Va
 
     def _apply(self, fi, ks, by_face, fn):

@@ -1013,27 +1013,35 @@ class _Pieces:
         self.pieces: List[list] = []
         self.box: List[tuple] = []  # per piece: (lo, hi) corners of its bounding box
         self.face_cuts: Dict[int, List[int]] = defaultdict(list)
-        for k, c in enumerate(cuts):
-            f = c.fa if side == 0 else c.fb
-            if skip is None or f not in skip:
-                self.face_cuts[f].append(k)
+        fc = self.face_cuts
+        if cuts:  # each face's cuts (face_arr[side]: c.fa or c.fb of every cut)
+            if skip is None:
+                for k, f in enumerate(cuts.face_arr[side].tolist()):
+                    fc[f].append(k)
+            else:
+                for k, f in enumerate(cuts.face_arr[side].tolist()):
+                    if f not in skip:
+                        fc[f].append(k)
         if last:
             fc = self.face_cuts
             self.face_cuts = defaultdict(list, [(f, ks) for f, ks in fc.items() if f not in last] +
                                          [(f, ks) for f, ks in fc.items() if f in last])
         self.cuts = cuts
         self.side = side
-        self._inw: Dict[int, list] = {}  # per piece: its edges' inward normals (_inward)
+        # per piece: its edges' inward normals (_inward), filled after the splitting where
+        # they are needed (the splitting's tests do not keep them: a piece entered is split)
+        self._inw: Dict[int, list] = {}
         by_face: Dict[int, List[int]] = {}
-        lo_l, hi_l = U.box_lists()
         faces, fsrc = U.faces, U.src
         pieces, box = self.pieces, self.box
-        for fi in subset:
+        # the faces' boxes as tuples, converted for the subset only (a unit has many faces)
+        lo_l, hi_l = (U.flo[subset].tolist(), U.fhi[subset].tolist()) if subset else ((), ())
+        for fi, lo, hi in zip(subset, lo_l, hi_l):
             f = faces[fi]
             labs = [("e", a, b) if a < b else ("e", b, a) for a, b in zip(f, f[1:] + f[:1])]
             by_face[fi] = [len(pieces)]
             pieces.append([list(f), labs, list(fsrc[fi]), fi])
-            box.append((lo_l[fi], hi_l[fi]))
+            box.append((tuple(lo), tuple(hi)))
         # cuts of one face by one plane (several faces of the partner faceton, e.g. pieces
         # left by an earlier pair, or coplanar facetons) share a line: ``line_group[k]``
         self.line_group: Dict[int, List[int]] = {}
@@ -1041,9 +1049,9 @@ class _Pieces:
         # ceilings of a row of rooms) cut along one line and make one vertex per edge
         if cuts:
             pkey, Nt, Dl = ctx.plane_keys()
-            self.pk = [pkey[o] for o in other_owner]
-            self.cn = [Nt[o] for o in other_owner]   # cutting plane n . x = d per cut
-            self.cd = [Dl[o] for o in other_owner]
+            self.pk = list(map(pkey.__getitem__, other_owner))
+            self.cn = list(map(Nt.__getitem__, other_owner))   # cutting plane n . x = d per cut
+            self.cd = list(map(Dl.__getitem__, other_owner))
             self.slo, self.shi = cuts.slo, cuts.shi  # box of S, grown by merge
         else:
             self.pk = []
@@ -1067,6 +1075,7 @@ class _Pieces:
                         ks[:] = head + tail
                 else:
                     ks.sort(key=ckey)
+        pk, line_group = self.pk, self.line_group
         for fi, ks in list(self.face_cuts.items()):
             if not ks:
                 continue
@@ -1074,22 +1083,28 @@ class _Pieces:
                 ks.sort(key=ckey)
             fn = Nt[owner[fi]]
             self._apply(fi, ks, by_face, fn)
-            groups: Dict[int, List[int]] = defaultdict(list)
+            groups: Dict[tuple, List[int]] = {}  # cuts by plane (line), in cut order
             for k in ks:
-                groups[self.pk[k]].append(k)
-            # the cut edges of the face's pieces by cut, in piece and edge order
-            on_cut: Dict[int, list] = defaultdict(list)
-            ce = [(pi, i, lab[1]) for pi in by_face[fi] for i, lab in enumerate(pieces[pi][1])
-                  if lab[0] == "k"]
-            for r, (pi, i, k) in enumerate(ce):
-                on_cut[k].append((r, pi, i))
-            for g in groups.values():
-                for k in g:
-                    self.line_group[k] = g
-                if len(g) == 1:
-                    edges = on_cut.get(g[0], ())
+                g = groups.get(pk[k])
+                if g is None:
+                    groups[pk[k]] = [k]
                 else:
-                    edges = sorted(e for k in g for e in on_cut.get(k, ()))
+                    g.append(k)
+            # the cut edges of the face's pieces by line, in piece and edge order (the
+            # labels ("k", k) of the face's pieces are its cuts')
+            on_line: Dict[tuple, list] = {}
+            for pi in by_face[fi]:
+                for i, lab in enumerate(pieces[pi][1]):
+                    if lab[0] == "k":
+                        e = on_line.get(pk[lab[1]])
+                        if e is None:
+                            on_line[pk[lab[1]]] = [(pi, i)]
+                        else:
+                            e.append((pi, i))
+            for key, g in groups.items():
+                for k in g:
+                    line_group[k] = g
+                edges = on_line.get(key)
                 if edges:
                     self._mark_ends(g, edges)
         self.by_face = by_face
@@ -1146,7 +1161,7 @@ class _Pieces:
     def _entered(self, pi, n0, n1, n2, d, A, B, fn):
         """Piece ``pi``'s signed vertex distances to the plane ``n . x = d`` when the plane
         cuts it (vertices beyond ``eps`` on both sides) and the segment AB runs through its
-        interior (:func:`_enters_inward`); else None."""
+        interior (:func:`_enters`); else None."""
         ids = self.pieces[pi][0]
         V = self.V
         pts = [V[i] for i in ids]
@@ -1154,11 +1169,7 @@ class _Pieces:
         eps = self.ctx.eps
         if max(s) <= eps or min(s) >= -eps:
             return None
-        inw = self._inw
-        w = inw.get(pi)
-        if w is None:
-            w = inw[pi] = self.U.inward(ids, pts, fn)
-        if not _enters_inward(w, A, B, self.ctx.merge):
+        if not _enters(pts, fn, A, B, self.ctx.merge):
             return None
         return s
 
@@ -1167,7 +1178,6 @@ class _Pieces:
         place, ``neg`` appended; both go to ``out`` (the face's pieces, in order)."""
         V, box, pieces = self.V, self.box, self.pieces
         pieces[pi] = [pos[0], pos[1], pos[2], fi]
-        del self._inw[pi]
         box[pi] = _bbox([V[i] for i in pos[0]])
         out.append(pi)
         pieces.append([neg[0], neg[1], neg[2], fi])
@@ -1181,7 +1191,9 @@ class _Pieces:
             if len(self.V) == len(Va):
                 self._Va = Va
             else:
-                self._Va = np.concatenate([Va, np.array(self.V[len(Va):], dtype=float).reshape(-1, 3)])
+                new = self.V[len(Va):]  # (fromiter: faster than np.array on a list of tuples)
+                self._Va = np.concatenate([Va, np.fromiter(chain.from_iterable(new), dtype=float,
+                                                           count=3 * len(new)).reshape(-1, 3)])
         return self._Va
 
     def _apply(self, fi, ks, by_face, fn):
@@ -1189,12 +1201,19 @@ class _Pieces:
         ``ks``, in that order: each cut splits the pieces that its S enters.
 
         One call per face (not per cut): the loop invariants are looked up once, and a
-        piece is skipped as soon as its box misses S or lies on one side of the plane."""
-        half = 0.5 * self.ctx.eps
+        piece is skipped as soon as its box misses S or lies on one side of the plane.
+        The tests of :meth:`_entered` are inlined (plain Python on a few vertices, where a
+        call per piece costs as much as the arithmetic), the entering test in one pass
+        (:func:`_enters`)."""
+        eps, merge = self.ctx.eps, self.ctx.merge
+        half = 0.5 * eps
         cuts, cn, cd, slo, shi, cut_src = self.cuts, self.cn, self.cd, self.slo, self.shi, self.cut_src
-        box, pieces, split = self.box, self.pieces, self._split
+        box, pieces, split, V = self.box, self.pieces, self._split, self.V
         for k in ks:
             c = cuts[k]
+            A, B = c.A, c.B
+            e0, e1, e2 = B[0] - A[0], B[1] - A[1], B[2] - A[2]
+            ab = math.sqrt(e0 * e0 + e1 * e1 + e2 * e2)  # _norm(_sub(B, A))
             n = cn[k]
             n0, n1, n2 = n
             d = cd[k]
@@ -1217,13 +1236,26 @@ class _Pieces:
                 if sc + r <= half or sc - r >= -half:
                     out.append(pi)
                     continue
-                s = self._entered(pi, n0, n1, n2, d, c.A, c.B, fn)
-                if s is None:
+                piece = pieces[pi]
+                ids = piece[0]
+                pts = [V[i] for i in ids]
+                s = [v0 * n0 + v1 * n1 + v2 * n2 - d for v0, v1, v2 in pts]
+                if max(s) <= eps or min(s) >= -eps:
                     out.append(pi)
                     continue
-                ids, labs, srcs, _ = pieces[pi]
-                pos, neg = split(ids, labs, srcs, s, n, d, k, cut_src[k])
-                self._replace(pi, fi, pos, neg, out)
+                if not _enters(pts, fn, A, B, merge, ab):
+                    out.append(pi)
+                    continue
+                pos, neg = split(ids, piece[1], piece[2], s, n, d, k, cut_src[k])
+                # (_replace, inlined)
+                pieces[pi] = [pos[0], pos[1], pos[2], fi]
+                xs, ys, zs = zip(*[V[i] for i in pos[0]])
+                box[pi] = ((min(xs), min(ys), min(zs)), (max(xs), max(ys), max(zs)))
+                out.append(pi)
+                out.append(len(pieces))
+                pieces.append([neg[0], neg[1], neg[2], fi])
+                xs, ys, zs = zip(*[V[i] for i in neg[0]])
+                box.append(((min(xs), min(ys), min(zs)), (max(xs), max(ys), max(zs))))
             by_face[fi] = out
 
     def _vertex(self, lab, k, a, b, sa, sb, n, d):
@@ -1294,32 +1326,47 @@ class _Pieces:
     def _mark_ends(self, g, edges):
         """Put a vertex on the cut edges at every end of the intersections in ``g`` (one
         line), so that each piece edge on the line lies within one S or outside all.
-        ``edges``: the (order, piece, edge index) of the cut edges of ``g``, in order."""
+        ``edges``: the (piece, edge index) of the cut edges of ``g``, in order."""
         merge = self.ctx.merge
-        u0, u1, u2 = self.cuts[g[0]].ut
-        ends = sorted(t for k in g for t in (self.cuts[k].t0, self.cuts[k].t1))
+        cuts = self.cuts
+        c = cuts[g[0]]
+        u0, u1, u2 = c.ut
+        if len(g) == 1:
+            t0, t1 = c.t0, c.t1
+            ends = (t0, t1) if t0 <= t1 else (t1, t0)
+        else:
+            ends = sorted(t for k in g for t in (cuts[k].t0, cuts[k].t1))
         uniq = []
         for t in ends:
             if not uniq or t - uniq[-1] > merge:
                 uniq.append(t)
         V, pieces, cache, breaks = self.V, self.pieces, self.cache, self.breaks
-        for _, pi, i in edges:
+        for pi, i in edges:
             ids, labs = pieces[pi][0], pieces[pi][1]
             lab = labs[i]
             pa = V[ids[i]]
             pb = V[ids[i + 1] if i + 1 < len(ids) else ids[0]]
             ta = pa[0] * u0 + pa[1] * u1 + pa[2] * u2
             tb = pb[0] * u0 + pb[1] * u1 + pb[2] * u2
-            lo, hi = (ta, tb) if ta < tb else (tb, ta)
-            # the ends with lo + merge < t < hi - merge (uniq is sorted)
-            for t in uniq[bisect_right(uniq, lo + merge):bisect_left(uniq, hi - merge)]:
+            lo, hi = (ta + merge, tb - merge) if ta < tb else (tb + merge, ta - merge)
+            # the ends with lo < t < hi, in order (uniq is sorted; a few ends: no bisection)
+            for t in uniq:
+                if t <= lo:
+                    continue
+                if t >= hi:
+                    break
                 key = (lab, "end", int(round(t / merge)))
                 if key in cache:
                     continue
                 # a vertex already made on this line there (by a crossing cut) is
                 # inserted into this edge by _insert_breaks
-                br = breaks.get(lab, ())
-                if any(abs(V[x][0] * u0 + V[x][1] * u1 + V[x][2] * u2 - t) <= merge for x in br):
+                near = False
+                for x in breaks.get(lab, ()):
+                    v = V[x]
+                    if abs(v[0] * u0 + v[1] * u1 + v[2] * u2 - t) <= merge:
+                        near = True
+                        break
+                if near:
                     continue
                 w = (t - ta) / (tb - ta)
                 x = (pa[0] + (pb[0] - pa[0]) * w, pa[1] + (pb[1] - pa[1]) * w,
@@ -1328,16 +1375,6 @@ class _Pieces:
                 V.append(x)
                 cache[key] = vid
                 breaks[lab].append(vid)
-
-    def _direction(self, lab):
-        """The direction of line ``lab`` as a tuple: an original edge's ``q - p`` (the
-        subtractions numpy would do, in Python floats), or the cut's unit direction."""
-        if lab[0] == "e":
-            p, q = self.V[lab[1]], self.V[lab[2]]
-            return (float(q[0] - p[0]), float(q[1] - p[1]), float(q[2] - p[2]))
-        if lab[0] == "c":
-            return self._cdir[lab[1]]
-        return self.cuts[lab[1]].ut
 
     def _insert_breaks(self):
         """Make the pieces conforming: every vertex made on a line (an original edge or a
@@ -1354,40 +1391,67 @@ class _Pieces:
             return
         V = self.V
         merge = self.ctx.merge
-        # per line: direction, tolerance, (position, vertex) of its vertices sorted, and
-        # the positions alone (for bisection)
+        # per line: direction u (an original edge's q - p, the subtractions numpy would
+        # do, in Python floats; a cut's unit direction), tolerance (merge |u|), (position,
+        # vertex) of its vertices sorted, the positions alone (for bisection), and its
+        # vertex when it has only one (most lines: an edge split once, whose two parts end
+        # at that vertex, is then passed at once)
+        cuts, cdir = self.cuts, self._cdir
         info = {}
         for lab, br in breaks.items():
-            u = self._direction(lab)
-            u0, u1, u2 = u
-            proj = sorted([(V[x][0] * u0 + V[x][1] * u1 + V[x][2] * u2, x) for x in br])
-            info[lab] = (u, merge * _norm(u), proj, [tx for tx, _ in proj])
-        keys = breaks.keys()
-        inw = self._inw
+            tag = lab[0]
+            if tag == "e":
+                p, q = V[lab[1]], V[lab[2]]
+                u0, u1, u2 = float(q[0] - p[0]), float(q[1] - p[1]), float(q[2] - p[2])
+            else:
+                u0, u1, u2 = cdir[lab[1]] if tag == "c" else cuts[lab[1]].ut
+            tol = merge * math.sqrt(u0 * u0 + u1 * u1 + u2 * u2)  # (_norm)
+            if len(br) == 1:
+                x = br[0]
+                v = V[x]
+                tx = v[0] * u0 + v[1] * u1 + v[2] * u2
+                info[lab] = (u0, u1, u2, tol, [(tx, x)], [tx], x)
+            else:
+                proj = sorted([(V[x][0] * u0 + V[x][1] * u1 + V[x][2] * u2, x) for x in br])
+                info[lab] = (u0, u1, u2, tol, proj, [tx for tx, _ in proj], -1)
+        get = info.get
         mm = merge * merge
         for pi, piece in enumerate(self.pieces):
-            ids, labs, srcs, fi = piece
-            if keys.isdisjoint(labs):
-                continue
+            ids, labs = piece[0], piece[1]
             m = len(ids)
-            add = None  # edge index -> vertices to put into it, in order from its start
-            for i in range(m):
-                inf = info.get(labs[i])
+            add = None  # (edge index, vertices to put into it in order from its start)
+            for i, lab in enumerate(labs):
+                inf = get(lab)
                 if inf is None:
                     continue
+                u0, u1, u2, tol, proj, ts, solo = inf
                 a = ids[i]
                 b = ids[i + 1] if i + 1 < m else ids[0]
-                (u0, u1, u2), tol, proj, ts = inf
+                if solo == a or solo == b:
+                    continue  # the line's only vertex ends this edge
                 pa, pb = V[a], V[b]
                 ta = pa[0] * u0 + pa[1] * u1 + pa[2] * u2
                 tb = pb[0] * u0 + pb[1] * u1 + pb[2] * u2
-                lo, hi = (ta, tb) if ta < tb else (tb, ta)
                 # the vertices with lo + tol < position < hi - tol, in order along the line
-                j0, j1 = bisect_right(ts, lo + tol), bisect_left(ts, hi - tol)
+                if ta < tb:
+                    j0, j1 = bisect_right(ts, ta + tol), bisect_left(ts, tb - tol)
+                else:
+                    j0, j1 = bisect_right(ts, tb + tol), bisect_left(ts, ta - tol)
                 if j0 >= j1:
                     continue
-                inner = [(tx, x) for tx, x in proj[j0:j1]
-                         if x != a and x != b and _off_segment2(pa, pb, V[x]) <= mm]
+                # those off the edge's line by at most merge (_off_segment2, inlined)
+                e0, e1, e2 = pb[0] - pa[0], pb[1] - pa[1], pb[2] - pa[2]
+                L2 = e0 * e0 + e1 * e1 + e2 * e2
+                inner = []
+                for tx, x in proj[j0:j1]:
+                    if x == a or x == b:
+                        continue
+                    q = V[x]
+                    w0, w1, w2 = q[0] - pa[0], q[1] - pa[1], q[2] - pa[2]
+                    t = (w0 * e0 + w1 * e1 + w2 * e2) / L2 if L2 > 0 else 0.0
+                    f0, f1, f2 = w0 - e0 * t, w1 - e1 * t, w2 - e2 * t
+                    if f0 * f0 + f1 * f1 + f2 * f2 <= mm:
+                        inner.append((tx, x))
                 if not inner:
                     continue
                 if ta > tb:
@@ -1399,21 +1463,18 @@ class _Pieces:
                         continue  # one vertex per place
                     put.append(x)
                     last = tx
-                if add is None:
-                    add = {}
-                add[i] = put
+                if put:
+                    if add is None:
+                        add = []
+                    add.append((i, put))
             if add is None:
                 continue
-            n_ids, n_labs, n_src = [], [], []
-            for i in range(m):
-                n_ids.append(ids[i]); n_labs.append(labs[i]); n_src.append(srcs[i])
-                put = add.get(i)
-                if put:
-                    lab, sr = labs[i], srcs[i]
-                    for x in put:
-                        n_ids.append(x); n_labs.append(lab); n_src.append(sr)
-            if len(n_ids) != m:
-                inw.pop(pi, None)  # the polygon has new vertices: its edges changed
+            srcs = piece[2]
+            n_ids, n_labs, n_src = ids[:], labs[:], srcs[:]
+            for i, put in reversed(add):  # from the last edge, so that the indices hold
+                n_ids[i + 1:i + 1] = put
+                n_labs[i + 1:i + 1] = [labs[i]] * len(put)
+                n_src[i + 1:i + 1] = [srcs[i]] * len(put)
             piece[0], piece[1], piece[2] = n_ids, n_labs, n_src
 
 
@@ -1427,32 +1488,57 @@ def _off_segment2(pa, pb, x) -> float:
     return f0 * f0 + f1 * f1 + f2 * f2
 
 
-def _enters(pts, normal, A, B, merge) -> bool:
+def _enters(pts, normal, A, B, merge, ab=None) -> bool:
     """True when the segment AB runs through the interior of the convex polygon ``pts``
     over more than ``merge`` (clipped against every edge's inward half-plane, shrunk by
-    ``merge`` so that a segment along the boundary does not count)."""
-    return _enters_inward(_inward(pts, normal), A, B, merge)
+    ``merge`` so that a segment along the boundary does not count); ``ab``: the length of
+    AB when the caller has it.
 
-
-def _enters_inward(inward, A, B, merge) -> bool:
-    """:func:`_enters` for a polygon given by its edges' inward normals (:func:`_inward`)."""
-    t0, t1 = 0.0, 1.0
+    One pass, each edge's inward normal computed as :func:`_inward` does, stopping at the
+    first edge that decides. The result does not depend on the order of the edges (False
+    when one edge has A and B outside, else the length of AB between the largest entry
+    and the smallest exit decides), so the edges are taken from the closing one (last
+    vertex -> first) on, without rotating the list."""
+    s0 = s1 = s2 = 0.0  # the centroid, as _centroid sums it
+    for p0, p1, p2 in pts:
+        s0 += p0
+        s1 += p1
+        s2 += p2
+    m = len(pts)
+    c0, c1, c2 = s0 / m, s1 / m, s2 / m
+    n0, n1, n2 = normal
     a0, a1, a2 = A
     b0, b1, b2 = B
-    for p, w in inward:
+    t0, t1 = 0.0, 1.0
+    p = pts[-1]
+    for q in pts:
         p0, p1, p2 = p
-        w0, w1, w2 = w
+        p = q
+        # the edge's inward normal w (_inward)
+        e0, e1, e2 = q[0] - p0, q[1] - p1, q[2] - p2
+        w0, w1, w2 = n1 * e2 - n2 * e1, n2 * e0 - n0 * e2, n0 * e1 - n1 * e0  # n x (q - p)
+        ln = math.sqrt(w0 * w0 + w1 * w1 + w2 * w2)
+        if ln == 0.0:
+            continue
+        if w0 * (c0 - p0) + w1 * (c1 - p1) + w2 * (c2 - p2) < 0:
+            ln = -ln
+        w0, w1, w2 = w0 / ln, w1 / ln, w2 / ln
+        # AB clipped by its half-plane
         x = w0 * (a0 - p0) + w1 * (a1 - p1) + w2 * (a2 - p2)
         y = w0 * (b0 - p0) + w1 * (b1 - p1) + w2 * (b2 - p2)
         if x <= merge and y <= merge:
             return False
         if x < merge:
-            t0 = max(t0, (merge - x) / (y - x))
+            t = (merge - x) / (y - x)
+            if t > t0:  # t0 = max(t0, t)
+                t0 = t
         elif y < merge:
-            t1 = min(t1, (merge - x) / (y - x))
+            t = (merge - x) / (y - x)
+            if t < t1:  # t1 = min(t1, t)
+                t1 = t
         if t1 <= t0:
             return False
-    return (t1 - t0) * _norm(_sub(B, A)) > merge
+    return (t1 - t0) * (_norm(_sub(B, A)) if ab is None else ab) > merge
 
 
 def _bound_pair(ctx: _Context, A: _Unit, B: _Unit, lines: list) -> bool:

@@ -988,7 +988,22 @@ class _Cuts(list):
     owners of the two faces (``owners``: A's, B's) and the box of S grown by ``merge``
     (``slo``, ``shi``); as arrays (the values the cuts were made from, so the same as
     arrays rebuilt from the cuts): the owners (``owner_arr``) and faces (``face_arr``: fa,
-    fb) and each S's direction and ends along it (``ut_arr``, ``t0_arr``, ``t1_arr``)."""
+    fb), each S's direction and ends along it (``ut_arr``, ``t0_arr``, ``t1_arr``) and a
+    point of its line (``x0_arr``); ``contacts`` (G5a)."""
+
+    def subset(self, idx: List[int]) -> "_Cuts":
+        """The cuts ``idx`` (ascending) as a _Cuts of their own, numbered in that order."""
+        out = _Cuts(self[k] for k in idx)
+        ix = np.asarray(idx, dtype=np.int64)
+        out.owner_arr = (self.owner_arr[0][ix], self.owner_arr[1][ix])
+        out.owners = (out.owner_arr[0].tolist(), out.owner_arr[1].tolist())
+        out.face_arr = (self.face_arr[0][ix], self.face_arr[1][ix])
+        out.ut_arr, out.t0_arr, out.t1_arr = self.ut_arr[ix], self.t0_arr[ix], self.t1_arr[ix]
+        out.x0_arr = self.x0_arr[ix]
+        out.slo = [self.slo[k] for k in idx]
+        out.shi = [self.shi[k] for k in idx]
+        out.contacts = self.contacts
+        return out
 
 
 class _Pieces:
@@ -996,12 +1011,14 @@ class _Pieces:
 
     def __init__(self, ctx: _Context, U: _Unit, cuts: List[_Cut], side: int, other_owner, cut_src,
                  subset: List[int], contact_lines=None, skip=None, last=None, late=None,
-                 drop_late=False):
+                 drop_late=False, face_order=None):
         """``skip``: faces left out of the pair (passive, G6a): their cuts are not applied;
         ``last``: faces whose cuts are applied after all others'; ``late``: cuts (on the
         other unit's passive faces) applied to a face after its other cuts, unless one of
         those lies on the same plane (one line, one group); with ``drop_late`` they are
-        not applied at all, and listed in ``dropped`` as (face, cut)."""
+        not applied at all, and listed in ``dropped`` as (face, cut). ``face_order``: the
+        order in which faces are split, when not that of their first cuts (the cuts given
+        are a part of the pair's, :func:`_trim_pair`)."""
         self.ctx, self.U = ctx, U
         self.subset = subset
         self.other_owner, self.cut_src = other_owner, cut_src
@@ -1014,6 +1031,8 @@ class _Pieces:
         self.box: List[tuple] = []  # per piece: (lo, hi) corners of its bounding box
         self.face_cuts: Dict[int, List[int]] = defaultdict(list)
         fc = self.face_cuts
+        for f in face_order or ():
+            fc[f] = []
         if cuts:  # each face's cuts (face_arr[side]: c.fa or c.fb of every cut)
             if skip is None:
                 for k, f in enumerate(cuts.face_arr[side].tolist()):
@@ -1628,15 +1647,36 @@ def _trim_pair(ctx: _Context, A: _Unit, B: _Unit, cuts, passive, t1, quiet=None)
     if info is not None:
         fa = cuts.face_arr[info[0]].tolist()
         late = frozenset(k for k, f in enumerate(fa) if f in info[1])
-    sides = []
+    # only the connected components that an intersection touches can change: the others
+    # keep every face (they are seeded, G6), so they are left out of the work
+    subsets = []
     for side, U in enumerate(units):
-        other = cuts.owners[1 - side]  # the partner faceton of each intersection
-        # only the connected components that an intersection touches can change: the others
-        # keep every face (they are seeded, G6), so they are left out of the work
         comp = U.comp
         hit = {comp[f] for f in cuts.face_arr[side].tolist()}
         hit.update(comp[fc[side]] for fc in contacts)
-        subset = _faces_of(U, hit)
+        subsets.append(_faces_of(U, hit))
+    dropped = order = None
+    if passive is not None:
+        # the late cuts the other side leaves out (G6a) take no further part in the pair:
+        # they split nothing, the passive faces never arrive at them, and the other side
+        # arriving at one is found after the flood (_late_meet_kept); so the pair goes on
+        # with the other cuts only (renumbered in order, the faces split in the same
+        # order), unless a seam of their faces could make one a barrier (G8)
+        other_side = 1 - passive[0]
+        out = _dropped(ctx, cuts, other_side, late)
+        faces = cuts.face_arr[other_side].tolist()
+        dropped = [(faces[k], cuts.owners[passive[0]][k]) for k in out]
+        if out and not _seam_faces(units[other_side], {faces[k] for k in out}):
+            gone = set(out)
+            keep = [k for k in range(len(cuts)) if k not in gone]
+            new = {k: i for i, k in enumerate(keep)}
+            late = frozenset(new[k] for k in late if k in new)
+            order = list(dict.fromkeys(faces))
+            cuts = cuts.subset(keep)
+    sides = []
+    for side, U in enumerate(units):
+        other = cuts.owners[1 - side]  # the partner faceton of each intersection
+        subset = subsets[side]
         last = None
         if passive is not None and passive[0] == side:
             subset = [fi for fi in subset if fi not in passive[1]]
@@ -1655,7 +1695,8 @@ def _trim_pair(ctx: _Context, A: _Unit, B: _Unit, cuts, passive, t1, quiet=None)
         sides.append(_Pieces(ctx, U, cuts, side, other, [ctx.names[o] for o in other], subset, edges,
                              skip=passive[1] if passive is not None and passive[0] == side else None,
                              last=last, late=late if small else None,
-                             drop_late=small and passive is not None))
+                             drop_late=small and passive is not None,
+                             face_order=order if small else None))
     t2 = time.perf_counter()
     graphs = [_Graph(ctx, pc) for pc in sides]
     if passive is not None:
@@ -1669,7 +1710,7 @@ def _trim_pair(ctx: _Context, A: _Unit, B: _Unit, cuts, passive, t1, quiet=None)
     t3 = time.perf_counter()
     seeds = [_seeds(ctx, U, pc, gr) for U, pc, gr in zip(units, sides, graphs)]
     if not _flood(ctx, [A, B], sides, graphs, cuts, seeds) or (
-            passive is not None and _late_meet_kept(ctx, sides[1 - passive[0]], graphs[1 - passive[0]])):
+            passive is not None and _late_meet_kept(ctx, sides[1 - passive[0]], graphs[1 - passive[0]], dropped)):
         st["stage_split"] += t2 - t1
         st["stage_graph"] += t3 - t2
         return None
@@ -1695,18 +1736,57 @@ def _trim_pair(ctx: _Context, A: _Unit, B: _Unit, cuts, passive, t1, quiet=None)
     return changed
 
 
-def _late_meet_kept(ctx: _Context, pc: "_Pieces", gr: "_Graph") -> bool:
-    """True when the plane of a cut left out of the splitting (``pc.dropped``: the late cuts,
-    on the other unit's passive faces) comes within ``merge`` of a piece of its face that
-    the flood kept: splitting last by it would then have changed a kept piece, so the pair
-    is done again in full. Otherwise it would only have split pieces that are dropped."""
-    if not pc.dropped:
+def _dropped(ctx: _Context, cuts, small: int, late) -> List[int]:
+    """The late cuts (``late``: on the other unit's passive faces, G6a) that the side
+    ``small`` leaves out of its splitting: those of a face none of whose other cuts lies
+    on their plane (else they split it with those, one line). As :class:`_Pieces` drops
+    them with ``drop_late``."""
+    pkey = ctx.plane_keys()[0]
+    other = cuts.owners[1 - small]
+    by_face: Dict[int, List[int]] = defaultdict(list)
+    for k, f in enumerate(cuts.face_arr[small].tolist()):
+        by_face[f].append(k)
+    out = []
+    for ks in by_face.values():
+        early = {pkey[other[k]] for k in ks if k not in late}
+        out.extend(k for k in ks if k in late and pkey[other[k]] not in early)
+    return out
+
+
+def _seam_faces(U: _Unit, faces) -> bool:
+    """True when one of ``faces`` shares an edge with another face of its faceton (a seam,
+    where an intersection lying along it is a barrier, G8)."""
+    by_owner: Dict[int, List[int]] = defaultdict(list)
+    for fi, o in enumerate(U.owner):
+        by_owner[o].append(fi)
+    for fi in faces:
+        others = [g for g in by_owner[U.owner[fi]] if g != fi]
+        if not others:
+            continue
+        f = U.faces[fi]
+        mine = {(a, b) if a < b else (b, a) for a, b in zip(f, f[1:] + f[:1])}
+        for g in others:
+            h = U.faces[g]
+            if any(((a, b) if a < b else (b, a)) in mine for a, b in zip(h, h[1:] + h[:1])):
+                return True
+    return False
+
+
+def _late_meet_kept(ctx: _Context, pc: "_Pieces", gr: "_Graph", dropped) -> bool:
+    """True when the plane of a cut left out of the splitting (``dropped``: (face, partner
+    faceton) of the late cuts, on the other unit's passive faces, :func:`_dropped`) comes
+    within ``merge`` of a piece of its face that the flood kept: splitting last by it would
+    then have changed a kept piece (or a kept piece touches it, the other unit arriving at
+    a passive face), so the pair is done again in full. Otherwise it would only have split
+    pieces that are dropped."""
+    if not dropped:
         return False
     merge = ctx.merge
     reached, pieces, V = gr.reached, pc.pieces, pc.V
-    for fi, k in pc.dropped:
-        n0, n1, n2 = pc.cn[k]
-        d = pc.cd[k]
+    Nt, D = ctx.Nt, ctx.D
+    for fi, o in dropped:
+        n0, n1, n2 = Nt[o]
+        d = float(D[o])
         for pi in pc.by_face[fi]:
             if not reached[pi]:
                 continue

@@ -682,7 +682,8 @@ def bound_group(root: Group, ground: float = 0.0, margin: float | None = None,
     tree. ``stats`` (optional dict) receives counters: groups bounded, unit pairs, pairs that
     intersected, intersections, fronts closed and open (of the pieces flooded one by one),
     faces left out as passive and pairs done again in full (``passive_faces``,
-    ``passive_retries``, G6a), seconds spent in leaves (plain kernel) and in
+    ``passive_retries``, G6a), late cuts taken out of a shortcut pair
+    (``late_cuts_left_out``), seconds spent in leaves (plain kernel) and in
     group work, coplanar contacts (``contacts``: face pairs in contact, G5a), and the group
     work by stage (``stage_find_cuts``, ``stage_split`` (pieces, ends and breaks),
     ``stage_graph``, ``stage_flood`` (seeds and propagation), ``stage_rebuild``,
@@ -1673,6 +1674,7 @@ def _trim_pair(ctx: _Context, A: _Unit, B: _Unit, cuts, passive, t1, quiet=None)
             late = frozenset(new[k] for k in late if k in new)
             order = list(dict.fromkeys(faces))
             cuts = cuts.subset(keep)
+            st["late_cuts_left_out"] += len(out)
     sides = []
     for side, U in enumerate(units):
         other = cuts.owners[1 - side]  # the partner faceton of each intersection

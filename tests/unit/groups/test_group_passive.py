@@ -79,6 +79,7 @@ def test_benchmark_passive_equals_full(monkeypatch):
     plain, groups = bench_groups.scene()
     stats = _both(Group("house", tuple(plain) + tuple(groups)), monkeypatch)
     assert stats["passive_faces"] > 0
+    assert stats["late_cuts_left_out"] > 0  # the pairs went on without the far cuts
 
 
 def test_random_trees_passive_equals_full(monkeypatch):
@@ -89,6 +90,19 @@ def test_random_trees_passive_equals_full(monkeypatch):
         used += stats.get("passive_faces", 0) > 0
         retried += stats.get("passive_retries", 0) > 0
     assert used > 0 and retried > 0  # both outcomes were exercised
+
+
+def test_a_seam_keeps_the_late_cuts_in_the_pair():
+    # two faces of one faceton sharing an edge (a seam): a late cut along it could be a
+    # barrier, so the shortcut keeps the late cuts of those faces in the pair
+    class Unit:
+        faces = [[0, 1, 2, 3], [3, 2, 4, 5], [6, 7, 8]]
+        owner = [0, 0, 1]
+    assert G._seam_faces(Unit, {0})
+    assert G._seam_faces(Unit, {1})
+    assert not G._seam_faces(Unit, {2})
+    Unit.owner = [0, 1, 2]
+    assert not G._seam_faces(Unit, {0, 1, 2})
 
 
 def test_a_given_up_shortcut_leaves_no_trace(monkeypatch):

@@ -533,7 +533,6 @@ class _Unit:
         self._comp = comp
         self._members = None
         self._padded = None
-        self._boxl = None
 
     def inward(self, ids, pts, n):
         """:func:`_inward` of the polygon ``ids`` (points ``pts``) with its owner's normal
@@ -551,12 +550,6 @@ class _Unit:
         vertex ids the next try gives to other vertices."""
         nv = len(self.V)
         self._inw_cache = {k: w for k, w in self._inw_cache.items() if max(k[1]) < nv}
-
-    def box_lists(self):
-        """Per-face bounding boxes as lists of tuples (lo, hi), computed once per mesh."""
-        if self._boxl is None:
-            self._boxl = ([tuple(x) for x in self.flo.tolist()], [tuple(x) for x in self.fhi.tolist()])
-        return self._boxl
 
     @property
     def comp(self) -> List[int]:
@@ -1048,9 +1041,6 @@ class _Pieces:
                                          [(f, ks) for f, ks in fc.items() if f in last])
         self.cuts = cuts
         self.side = side
-        # per piece: its edges' inward normals (_inward), filled after the splitting where
-        # they are needed (the splitting's tests do not keep them: a piece entered is split)
-        self._inw: Dict[int, list] = {}
         by_face: Dict[int, List[int]] = {}
         faces, fsrc = U.faces, U.src
         pieces, box = self.pieces, self.box
@@ -2417,12 +2407,10 @@ def _seeds(ctx: _Context, U: _Unit, pc: _Pieces, gr: _Graph):
 
     tol = ctx.merge
 
-    inw = pc._inw  # inward normals per piece, where splitting computed them
-
     def dist(p, pi, n):
-        # (inward normals computed here are not kept in the unit's cache: later splits ask
-        # for few of these polygons, 8 of 140 in the benchmark)
-        return _point_poly_dist(p, [V[i] for i in pc.pieces[pi][0]], n, inw.get(pi))
+        # (the inward normals are computed here and not kept: later splits ask for few of
+        # these polygons, 8 of 140 in the benchmark)
+        return _point_poly_dist(p, [V[i] for i in pc.pieces[pi][0]], n)
 
     def piece_of(f, cand):
         """The piece holding the faceton's point, else the nearest one (ties: lowest index)."""

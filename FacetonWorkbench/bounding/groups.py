@@ -849,9 +849,9 @@ def _widened(P: np.ndarray, cap: int) -> np.ndarray:
     return np.concatenate((P, np.repeat(P[:, -1:], cap - P.shape[1], axis=1)), axis=1)
 
 
-def _find_cuts(ctx: _Context, A: _Unit, B: _Unit) -> List[_Cut]:
+def _find_cuts(ctx: _Context, A: _Unit, B: _Unit):
     """Every intersection S between a face of A and a face of B (G5), vectorised over the
-    face pairs whose bounding boxes meet."""
+    face pairs whose bounding boxes meet: a :class:`_Found`, or [] when there is none."""
     if not len(A.faces) or not len(B.faces):
         return []
     m = ctx.merge
@@ -894,22 +894,10 @@ def _find_cuts(ctx: _Context, A: _Unit, B: _Unit) -> List[_Cut]:
     # the cuts' points, as _Cut computes them one by one, for all at once
     uh, th0, th1 = u[hit], t0[hit], t1[hit]
     base = np.matmul(uh[:, None, :], x0[:, :, None])[:, 0, 0]  # u @ x0 row by row, as 1-D @
-    mid = (x0 + uh * (0.5 * (th0 + th1) - base)[:, None]).tolist()
+    mid = x0 + uh * (0.5 * (th0 + th1) - base)[:, None]
     PA = x0 + uh * (th0 - base)[:, None]
     PB = x0 + uh * (th1 - base)[:, None]
-    out = _Cuts(_Cut.made(f, g, x, uu, s0, s1, m_, a_, b_, ut)
-                for f, g, x, uu, s0, s1, m_, a_, b_, ut in zip(
-                    ia[hit].tolist(), ib[hit].tolist(), x0, uh, th0.tolist(), th1.tolist(), mid,
-                    PA.tolist(), PB.tolist(), uh.tolist()))
-    out.owner_arr = (oa[hit], ob[hit])
-    out.owners = (out.owner_arr[0].tolist(), out.owner_arr[1].tolist())
-    out.face_arr = (ia[hit], ib[hit])
-    out.ut_arr, out.t0_arr, out.t1_arr = uh, th0, th1
-    out.x0_arr = x0
-    out.slo = (np.minimum(PA, PB) - m).tolist()
-    out.shi = (np.maximum(PA, PB) + m).tolist()
-    out.contacts = contacts
-    return out
+    return _Found((ia[hit], ib[hit]), (oa[hit], ob[hit]), x0, uh, th0, th1, mid, PA, PB, m, contacts)
 
 
 def _find_contacts(ctx: _Context, A: _Unit, B: _Unit, ia, ib, oa, ob, nonpar) -> list:
@@ -977,27 +965,54 @@ def _inside(pts, inward, merge) -> bool:
     return True
 
 
-class _Cuts(list):
-    """The intersections of a pair (a list of :class:`_Cut`), with per cut, as lists: the
-    owners of the two faces (``owners``: A's, B's) and the box of S grown by ``merge``
-    (``slo``, ``shi``); as arrays (the values the cuts were made from, so the same as
-    arrays rebuilt from the cuts): the owners (``owner_arr``) and faces (``face_arr``: fa,
-    fb), each S's direction and ends along it (``ut_arr``, ``t0_arr``, ``t1_arr``) and a
-    point of its line (``x0_arr``); ``contacts`` (G5a)."""
+class _Found:
+    """The intersections of a pair as found, as arrays (one row per cut): faces
+    (``face_arr``: A's, B's) and their owners (``owner_arr``, and ``owners`` as lists), a
+    point and the direction of each S's line (``x0_arr``, ``ut_arr``), its ends along it
+    (``t0_arr``, ``t1_arr``), midpoint and end points; ``contacts`` (G5a). :meth:`cuts`
+    makes the :class:`_Cut` objects of those the pair works with (the shortcut of G6a
+    leaves most of a house's far cuts out)."""
 
-    def subset(self, idx: List[int]) -> "_Cuts":
-        """The cuts ``idx`` (ascending) as a _Cuts of their own, numbered in that order."""
-        out = _Cuts(self[k] for k in idx)
-        ix = np.asarray(idx, dtype=np.int64)
-        out.owner_arr = (self.owner_arr[0][ix], self.owner_arr[1][ix])
-        out.owners = (out.owner_arr[0].tolist(), out.owner_arr[1].tolist())
-        out.face_arr = (self.face_arr[0][ix], self.face_arr[1][ix])
-        out.ut_arr, out.t0_arr, out.t1_arr = self.ut_arr[ix], self.t0_arr[ix], self.t1_arr[ix]
-        out.x0_arr = self.x0_arr[ix]
-        out.slo = [self.slo[k] for k in idx]
-        out.shi = [self.shi[k] for k in idx]
+    def __init__(self, face_arr, owner_arr, x0, ut, t0, t1, mid, PA, PB, merge, contacts):
+        self.face_arr, self.owner_arr = face_arr, owner_arr
+        self.owners = (owner_arr[0].tolist(), owner_arr[1].tolist())
+        self.x0_arr, self.ut_arr, self.t0_arr, self.t1_arr = x0, ut, t0, t1
+        self._mid, self._PA, self._PB, self._merge = mid, PA, PB, merge
+        self.contacts = contacts
+
+    def __len__(self):
+        return len(self.t0_arr)
+
+    def cuts(self, idx: Optional[List[int]] = None) -> "_Cuts":
+        """The cuts ``idx`` (ascending; default all) as a :class:`_Cuts`, numbered in order."""
+        if idx is None:
+            face, owner, x0, ut, t0, t1 = (self.face_arr, self.owner_arr, self.x0_arr, self.ut_arr,
+                                           self.t0_arr, self.t1_arr)
+            mid, PA, PB = self._mid, self._PA, self._PB
+        else:
+            ix = np.asarray(idx, dtype=np.int64)
+            face = (self.face_arr[0][ix], self.face_arr[1][ix])
+            owner = (self.owner_arr[0][ix], self.owner_arr[1][ix])
+            x0, ut, t0, t1 = self.x0_arr[ix], self.ut_arr[ix], self.t0_arr[ix], self.t1_arr[ix]
+            mid, PA, PB = self._mid[ix], self._PA[ix], self._PB[ix]
+        out = _Cuts(_Cut.made(f, g, x, uu, s0, s1, m_, a_, b_, u_)
+                    for f, g, x, uu, s0, s1, m_, a_, b_, u_ in zip(
+                        face[0].tolist(), face[1].tolist(), x0, ut, t0.tolist(), t1.tolist(),
+                        mid.tolist(), PA.tolist(), PB.tolist(), ut.tolist()))
+        out.face_arr, out.owner_arr = face, owner
+        out.owners = (owner[0].tolist(), owner[1].tolist()) if idx is not None else self.owners
+        out.x0_arr, out.ut_arr, out.t0_arr, out.t1_arr = x0, ut, t0, t1
+        out.slo = (np.minimum(PA, PB) - self._merge).tolist()
+        out.shi = (np.maximum(PA, PB) + self._merge).tolist()
         out.contacts = self.contacts
         return out
+
+
+class _Cuts(list):
+    """The intersections a pair works with (a list of :class:`_Cut`, made by
+    :meth:`_Found.cuts`), with the arrays of :class:`_Found` for them and per cut, as
+    lists: the owners of the two faces (``owners``: A's, B's) and the box of S grown by
+    ``merge`` (``slo``, ``shi``)."""
 
 
 class _Pieces:
@@ -1557,21 +1572,21 @@ def _bound_pair(ctx: _Context, A: _Unit, B: _Unit, lines: list) -> bool:
     Wall-clock time of each stage goes to ``ctx.stats`` (``stage_*`` keys, seconds)."""
     st = ctx.stats
     t0 = time.perf_counter()
-    cuts = _find_cuts(ctx, A, B)
+    found = _find_cuts(ctx, A, B)
     t1 = time.perf_counter()
     st["stage_find_cuts"] += t1 - t0
-    if not cuts:
+    if not found:
         return False
     st["intersecting_pairs"] += 1
-    st["intersections"] += len(cuts)
-    passive = _passive_faces(ctx, (A, B), cuts)
-    changed = _trim_pair(ctx, A, B, cuts, passive if PASSIVE else None, t1, passive)
+    st["intersections"] += len(found)
+    passive = _passive_faces(ctx, (A, B), found)
+    changed = _trim_pair(ctx, A, B, found, passive if PASSIVE else None, t1, passive)
     if changed is None:  # the other unit arrived at a passive face's intersection
         st["passive_retries"] += 1
         A.forget_new()
         B.forget_new()
-        changed = _trim_pair(ctx, A, B, cuts, None, time.perf_counter(), passive)
-    lines.append((cuts.x0_arr, cuts.ut_arr))  # the cuts' lines (x0, u), as arrays
+        changed = _trim_pair(ctx, A, B, found, None, time.perf_counter(), passive)
+    lines.append((found.x0_arr, found.ut_arr))  # the cuts' lines (x0, u), as arrays
     return changed
 
 
@@ -1618,7 +1633,7 @@ def _passive_faces(ctx: _Context, units, cuts):
     return big, set(chain.from_iterable(members[c] for c in quiet))
 
 
-def _trim_pair(ctx: _Context, A: _Unit, B: _Unit, cuts, passive, t1, quiet=None):
+def _trim_pair(ctx: _Context, A: _Unit, B: _Unit, found: "_Found", passive, t1, quiet=None):
     """Split, flood and rebuild the two units of a pair (G5-G8, G6a). ``passive``: (side,
     faces) left out of the work (:func:`_passive_faces`). Returns whether a unit changed,
     or None when the other unit arrived at an intersection of a passive face, or a late
@@ -1629,24 +1644,24 @@ def _trim_pair(ctx: _Context, A: _Unit, B: _Unit, cuts, passive, t1, quiet=None)
     they are split after the others, so that the other faces get the same vertices and
     pieces, in the same order, as when they are left out (the shortcut changes no bit)."""
     st = ctx.stats
-    contacts = cuts.contacts
+    contacts = found.contacts
     units = (A, B)
     # the cuts on the passive faces split the other side's faces last (G5), and are left
     # out there too when the passive faces are
     info = passive if passive is not None else quiet
     late = None
     if info is not None:
-        fa = cuts.face_arr[info[0]].tolist()
+        fa = found.face_arr[info[0]].tolist()
         late = frozenset(k for k, f in enumerate(fa) if f in info[1])
     # only the connected components that an intersection touches can change: the others
     # keep every face (they are seeded, G6), so they are left out of the work
     subsets = []
     for side, U in enumerate(units):
         comp = U.comp
-        hit = {comp[f] for f in cuts.face_arr[side].tolist()}
+        hit = {comp[f] for f in found.face_arr[side].tolist()}
         hit.update(comp[fc[side]] for fc in contacts)
         subsets.append(_faces_of(U, hit))
-    dropped = order = None
+    dropped = order = cuts = None
     if passive is not None:
         # the late cuts the other side leaves out (G6a) take no further part in the pair:
         # they split nothing, the passive faces never arrive at them, and the other side
@@ -1654,17 +1669,19 @@ def _trim_pair(ctx: _Context, A: _Unit, B: _Unit, cuts, passive, t1, quiet=None)
         # with the other cuts only (renumbered in order, the faces split in the same
         # order), unless a seam of their faces could make one a barrier (G8)
         other_side = 1 - passive[0]
-        out = _dropped(ctx, cuts, other_side, late)
-        faces = cuts.face_arr[other_side].tolist()
-        dropped = [(faces[k], cuts.owners[passive[0]][k]) for k in out]
+        out = _dropped(ctx, found, other_side, late)
+        faces = found.face_arr[other_side].tolist()
+        dropped = [(faces[k], found.owners[passive[0]][k]) for k in out]
         if out and not _seam_faces(units[other_side], {faces[k] for k in out}):
             gone = set(out)
-            keep = [k for k in range(len(cuts)) if k not in gone]
+            keep = [k for k in range(len(found)) if k not in gone]
             new = {k: i for i, k in enumerate(keep)}
             late = frozenset(new[k] for k in late if k in new)
             order = list(dict.fromkeys(faces))
-            cuts = cuts.subset(keep)
+            cuts = found.cuts(keep)
             st["late_cuts_left_out"] += len(out)
+    if cuts is None:
+        cuts = found.cuts()
     sides = []
     for side, U in enumerate(units):
         other = cuts.owners[1 - side]  # the partner faceton of each intersection

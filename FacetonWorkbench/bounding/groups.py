@@ -2803,6 +2803,9 @@ def _t_junctions(ctx, verts, faces, srcs, lines):
                     if ins is None:
                         ins = {}
                     ins[k] = inner
+                    # a vertex goes into one edge only (a face folded back onto the line,
+                    # within tol, has two edges around it)
+                    fset.update(inner)
             if ins is None:
                 continue
             sf = srcs[fi]
@@ -2940,6 +2943,15 @@ def _union(verts, fa, sa, fb, sb, n, tol, wound=None):
     for (a0, a1, a2), (b0, b1, b2), la, lb in zip(E, E[1:] + E[:1], L, L[1:] + L[:1]):
         if (a1 * b2 - a2 * b1) * n0 + (a2 * b0 - a0 * b2) * n1 + (a0 * b1 - a1 * b0) * n2 < -tol * (la + lb):
             return None
+    # and every vertex lies inside every edge's line within tol: corners alone miss a notch
+    # spread over edges shorter than a few tol (near-coincident vertices), where each turn
+    # is tiny (found by the fuzz suite: a folded face that later cuts crossed four times)
+    for (p0, p1, p2), (e0, e1, e2), le in zip(P, E, L):
+        lim = -tol * le
+        for r0, r1, r2 in P:
+            w0, w1, w2 = r0 - p0, r1 - p1, r2 - p2
+            if (e1 * w2 - e2 * w1) * n0 + (e2 * w0 - e0 * w2) * n1 + (e0 * w1 - e1 * w0) * n2 < lim:
+                return None
     return out, out_s
 
 

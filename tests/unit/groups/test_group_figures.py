@@ -6,7 +6,6 @@ faces not bounded by another face end 1000 mm beyond the outermost points. Every
 spans the full height (ground 0 to the box top, 2000); this is checked once per case.
 """
 
-import math
 
 import pytest
 

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from FacetonWorkbench.bounding import Group, bound
-from FacetonWorkbench.bounding.presets import (KINDS, cylinder, dual, make_preset, quad_pillar,
+from FacetonWorkbench.bounding.presets import (cylinder, dual, make_preset, quad_pillar,
                                                triple_beam, triple_corner)
 from FacetonWorkbench.bounding.transform import Pose, rotation_axis_angle
 from group_checks import check_group_mesh, house

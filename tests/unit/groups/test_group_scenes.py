@@ -2,7 +2,6 @@
 
 import copy
 import glob
-import json
 import math
 import os
 

@@ -9,7 +9,7 @@ in a custom group, one per room (four rooms get a second one). Total 220 faceton
 Printed: the time of ``bound(tree)``, the share spent in group work (segmentation,
 propagation, assembly) and in the leaves (plain kernel on each leaf group and on the loose
 facetons), the group work by stage (wall clock, one run), the counters (fronts, pieces
-decided as passive, pairs flooded again in full), and the baseline: the same 220 facetons bounded plain, ungrouped. The ratio is
+decided as passive, pairs flooded again in full, far cuts left out of the pairs), and the baseline: the same 220 facetons bounded plain, ungrouped. The ratio is
 group tree / plain. Target: <= 50 ms for the tree on this machine.
 
 Run: /usr/bin/python3 bench/bench_groups.py [--repeat N]
@@ -115,7 +115,8 @@ def main():
           f"intersecting {int(stats['intersecting_pairs'])}, intersections {int(stats['intersections'])}, "
           f"fronts closed {int(stats.get('closed_fronts', 0))} / open {int(stats.get('open_fronts', 0))}, "
           f"passive faces {int(stats.get('passive_faces', 0))} (pairs flooded again "
-          f"{int(stats.get('passive_retries', 0))})")
+          f"{int(stats.get('passive_retries', 0))}, far cuts left out of pairs "
+          f"{int(stats.get('late_cuts_left_out', 0))})")
     print(f"target <= 50 ms: {'met' if t_tree <= 0.050 else 'NOT met'}")
     # the interactive case: one room and one feature (the figure scenes in examples/)
     from FacetonWorkbench.bounding.scene import load_scene

@@ -421,9 +421,16 @@ class _Context:
         its normal as a tuple (``Nt``) and its offset as a float."""
         if self._plane_keys is None:
             keys = np.concatenate([np.rint(self.N * 1e9), np.rint(self.D / self.merge)[:, None]], axis=1)
-            self._plane_keys = ([tuple(r) for r in keys.astype(np.int64).tolist()], self.Nt,
-                                self.D.tolist())
+            keys = keys.astype(np.int64)
+            self._plane_keys = ([tuple(r) for r in keys.tolist()], self.Nt, self.D.tolist())
+            # the same keys as small integers (equal keys, equal codes), for array work
+            self._plane_codes = np.unique(keys, axis=0, return_inverse=True)[1].reshape(-1)
         return self._plane_keys
+
+    def plane_codes(self) -> np.ndarray:
+        """Per faceton, its plane's key (:meth:`plane_keys`) as a small integer."""
+        self.plane_keys()
+        return self._plane_codes
 
     def leaf_setup(self, facetons):
         """A kernel Setup for a subset, with the tree's region and tolerances."""
@@ -1750,16 +1757,15 @@ def _dropped(ctx: _Context, cuts, small: int, late) -> List[int]:
     ``small`` leaves out of its splitting: those of a face none of whose other cuts lies
     on their plane (else they split it with those, one line). As :class:`_Pieces` drops
     them with ``drop_late``."""
-    pkey = ctx.plane_keys()[0]
-    other = cuts.owners[1 - small]
-    by_face: Dict[int, List[int]] = defaultdict(list)
-    for k, f in enumerate(cuts.face_arr[small].tolist()):
-        by_face[f].append(k)
-    out = []
-    for ks in by_face.values():
-        early = {pkey[other[k]] for k in ks if k not in late}
-        out.extend(k for k in ks if k in late and pkey[other[k]] not in early)
-    return out
+    if not late:
+        return []
+    code = ctx.plane_codes()
+    is_late = np.zeros(len(cuts), dtype=bool)
+    is_late[list(late)] = True
+    # one key per (face, cutting plane's key); a late cut is kept with the face's others
+    # when a cut that is not late has its key
+    key = cuts.face_arr[small] * (int(code.max()) + 1) + code[cuts.owner_arr[1 - small]]
+    return np.flatnonzero(is_late & ~np.isin(key, key[~is_late])).tolist()
 
 
 def _seam_faces(U: _Unit, faces) -> bool:

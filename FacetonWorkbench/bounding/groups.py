@@ -2564,48 +2564,46 @@ def _t_junctions(ctx, verts, faces, srcs, lines):
     for c in range(0, len(keep), step):
         sel = keep[c:c + step]
         Xs, Us = X0[sel], U[sel]
-        # W = verts - x0 and off = W - T u per line, filled one coordinate at a time (the
-        # same subtractions and products as the broadcast over the last axis of 3, which is
-        # several times slower); T and D2 from the same arrays as before
+        # W = verts - x0 per line, filled one coordinate at a time (the same subtractions as
+        # the broadcast over the last axis of 3, which is several times slower); T from it
         W = np.empty((len(sel), len(verts), 3))
         for j in range(3):
             np.subtract(verts[:, j], Xs[:, j, None], out=W[:, :, j])
         T = np.matmul(W, Us[:, :, None])[:, :, 0]
-        off = np.empty_like(W)
-        for j in range(3):
-            np.subtract(W[:, :, j], T * Us[:, j, None], out=off[:, :, j])
-        D2 = np.einsum("lij,lij->li", off, off)
-        for r in range(len(sel)):
-            on = np.nonzero(D2[r] <= tol * tol)[0]
-            if len(on) >= 3:
-                on_lines.append((on, T[r]))
-    # every edge of the faces as they came, to find for each line at once the faces with an
-    # edge on it that has a vertex of the line inside; only those, and the faces changed by
-    # an earlier line, are looked at edge by edge (the others would be left as they are)
-    EL = np.fromiter(map(len, faces), dtype=np.int64, count=len(faces))
-    EA = np.fromiter(chain.from_iterable(faces), dtype=np.int64, count=int(EL.sum()))
-    nxt = np.arange(1, len(EA) + 1)
-    nxt[np.cumsum(EL) - 1] = np.cumsum(EL) - EL
-    EB = EA[nxt]
-    EF = np.repeat(np.arange(len(faces)), EL)
-    onmask = np.zeros(len(verts), dtype=bool)
-    changed = set()
-    for on, t in on_lines:
+        # D2 = |W - T u|^2 as einsum("lij,lij->li") of the offsets sums it, (o0^2 + o2^2) +
+        # o1^2, from one array per coordinate
+        o0, o1, o2 = (W[:, :, j] - T * Us[:, j, None] for j in range(3))
+        D2 = o0 * o0
+        D2 += o2 * o2
+        D2 += o1 * o1
+        # the vertices on the lines, for the whole batch in one go (ascending per line)
+        rows, cols = np.nonzero(D2 <= tol * tol)
+        b = 0
+        for r, e in enumerate(np.cumsum(np.bincount(rows, minlength=len(sel))).tolist()):
+            if e - b >= 3:
+                on_lines.append((cols[b:e], T[r]))
+            b = e
+    if not on_lines:
+        return
+    # every edge of the faces as they came, to find for all lines at once the faces with an
+    # edge on a line that has a vertex of the line inside; only those, and the faces changed
+    # by an earlier line, are looked at edge by edge (the others would be left as they are)
+    cand_of = _edge_line_faces(faces, on_lines, len(verts), tol)
+    changed_at: Dict[int, set] = {}  # vertex -> the faces changed so far that hold it
+    for li, (on, t) in enumerate(on_lines):
         onl = on.tolist()
+        cand = cand_of.get(li, set())
+        for v in onl:
+            cf = changed_at.get(v)
+            if cf:
+                cand |= cf
+        if not cand:
+            continue
         onset = set(onl)
         tl = t[on].tolist()
         tv = dict(zip(onl, tl))
         along = sorted(zip(tl, onl))  # (position, vertex) in order along the line
         ts = [x for x, _ in along]
-        onmask[on] = True
-        e = np.flatnonzero(onmask[EA] & onmask[EB])
-        onmask[on] = False
-        ta, tb = t[EA[e]], t[EB[e]]
-        tsa = np.asarray(ts)
-        inner = np.searchsorted(tsa, np.maximum(ta, tb) - tol, "left") > \
-            np.searchsorted(tsa, np.minimum(ta, tb) + tol, "right")
-        cand = set(EF[e[inner]].tolist())
-        cand.update(fi for fi in changed if not onset.isdisjoint(faces[fi]))
         for fi in sorted(cand):
             f = faces[fi]
             m = len(f)
@@ -2642,7 +2640,59 @@ def _t_junctions(ctx, verts, faces, srcs, lines):
                         new_f.append(v); new_s.append(sf[k])
             faces[fi] = new_f
             srcs[fi] = new_s
-            changed.add(fi)
+            for v in new_f:  # (a face only gains vertices: once held, held for good)
+                changed_at.setdefault(v, set()).add(fi)
+
+
+def _edge_line_faces(faces, on_lines, nv, tol):
+    """For each line (index into ``on_lines``: (its vertices, their positions t)), the
+    faces with an edge whose two ends are on the line and which holds a vertex of the
+    line strictly inside (positions within ``tol`` of the ends excluded): {line: faces}.
+
+    All lines at once (a few numpy calls in all, instead of some ten per line): each
+    edge is joined to the lines through its first end, kept where its other end is on the
+    line too, and the line's positions inside the edge are counted by sorting the edge
+    ends' bounds among the line's positions (a bound sorted before or after equal
+    positions, as searchsorted's 'left' and 'right' count them)."""
+    EL = np.fromiter(map(len, faces), dtype=np.int64, count=len(faces))
+    EA = np.fromiter(chain.from_iterable(faces), dtype=np.int64, count=int(EL.sum()))
+    nxt = np.arange(1, len(EA) + 1)
+    nxt[np.cumsum(EL) - 1] = np.cumsum(EL) - EL
+    EB = EA[nxt]
+    EF = np.repeat(np.arange(len(faces)), EL)
+    n_on = [len(on) for on, _ in on_lines]
+    LID = np.repeat(np.arange(len(on_lines)), n_on)  # the lines' vertices, line by line
+    VID = np.concatenate([on for on, _ in on_lines])
+    TT = np.concatenate([t[on] for on, t in on_lines])
+    key = LID * nv + VID  # ascending: each line's vertices are ascending
+    by_v = np.argsort(VID, kind="stable")
+    vcount = np.bincount(VID, minlength=nv)
+    vstart = np.cumsum(vcount) - vcount
+    # (edge, line through its first end) pairs, kept where the other end is on the line
+    e = np.flatnonzero((vcount[EA] > 0) & (vcount[EB] > 0))
+    c = vcount[EA[e]]
+    pe = np.repeat(e, c)
+    ma = by_v[np.arange(len(pe)) - np.repeat(np.cumsum(c) - c, c) + np.repeat(vstart[EA[e]], c)]
+    L = LID[ma]
+    kb = L * nv + EB[pe]
+    mb = np.minimum(np.searchsorted(key, kb), len(key) - 1)
+    hit = key[mb] == kb
+    pe, L, ta, tb = pe[hit], L[hit], TT[ma[hit]], TT[mb[hit]]
+    # per pair: (positions < max(ta, tb) - tol) > (positions <= min(ta, tb) + tol)
+    npair = len(pe)
+    lines_ = np.concatenate([LID, L, L])
+    vals = np.concatenate([TT, np.maximum(ta, tb) - tol, np.minimum(ta, tb) + tol])
+    kind = np.concatenate([np.ones(len(TT), np.int64), np.zeros(npair, np.int64),
+                           np.full(npair, 2, np.int64)])
+    order = np.lexsort((kind, vals, lines_))
+    below = np.empty(len(order), dtype=np.int64)
+    below[order] = np.cumsum(kind[order] == 1)  # the lines' positions sorted up to here
+    n_t = len(TT)
+    inner = below[n_t:n_t + npair] > below[n_t + npair:]
+    cand_of: Dict[int, set] = {}
+    for li, fi in zip(L[inner].tolist(), EF[pe[inner]].tolist()):
+        cand_of.setdefault(li, set()).add(fi)
+    return cand_of
 
 
 def _first_rows(A: np.ndarray) -> np.ndarray:

@@ -2710,28 +2710,30 @@ def _merge_coplanar(ctx, verts, faces, owners, srcs):
     vt = [tuple(v) for v in verts.tolist()]
     nrm = {o: tuple(ctx.N[o].tolist()) for o in set(owners)}
     failed = set()  # pairs of faces (as they were) whose union is not convex: not retried
-    wound: Dict[tuple, tuple] = {}  # faces wound counter-clockwise (_union), each once
+    # each face wound counter-clockwise (_wound) when first tried, kept until it changes
+    wound: List[Optional[tuple]] = [None] * len(faces)
     while True:
-        edge_users: Dict[tuple, List[int]] = defaultdict(list)
-        for fi, f in enumerate(faces):
-            for a, b in zip(f, f[1:] + f[:1]):
-                edge_users[(a, b) if a < b else (b, a)].append(fi)
         merged = False
         dead = set()
-        for key, users in edge_users.items():
-            if len(users) != 2:
-                continue
-            p, q = users
-            if p == q or p in dead or q in dead or owners[p] != owners[q]:
+        for p, q in _merge_pairs(faces, owners, len(vt)):
+            if p in dead or q in dead:
                 continue
             fk = (tuple(faces[p]), tuple(faces[q]), owners[p])
             if fk in failed:
                 continue
-            res = _union(vt, faces[p], srcs[p], faces[q], srcs[q], nrm[owners[p]], ctx.merge, wound)
+            n = nrm[owners[p]]
+            wa = wound[p]
+            if wa is None:
+                wa = wound[p] = _wound(vt, faces[p], srcs[p], n)
+            wb = wound[q]
+            if wb is None:
+                wb = wound[q] = _wound(vt, faces[q], srcs[q], n)
+            res = _union(vt, wa, wb, n, ctx.merge)
             if res is None:
                 failed.add(fk)
                 continue
             faces[p], srcs[p] = res
+            wound[p] = None
             dead.add(q)
             merged = True
         if not merged:
@@ -2740,39 +2742,67 @@ def _merge_coplanar(ctx, verts, faces, owners, srcs):
         faces[:] = [faces[i] for i in keep]
         owners[:] = [owners[i] for i in keep]
         srcs[:] = [srcs[i] for i in keep]
+        wound = [wound[i] for i in keep]
 
 
-def _union(verts, fa, sa, fb, sb, n, tol, wound=None):
+def _merge_pairs(faces, owners, nv):
+    """The pairs (p, q), p < q, of faces of one faceton sharing an edge used by no other
+    face, in the order of the edges' first use (face by face, edge by edge)."""
+    ne = sum(map(len, faces))
+    if ne < 400:
+        # few edges: a dict of the edges' users (numpy's fixed cost per call would dominate)
+        edge_users: Dict[tuple, List[int]] = defaultdict(list)
+        for fi, f in enumerate(faces):
+            for a, b in zip(f, f[1:] + f[:1]):
+                edge_users[(a, b) if a < b else (b, a)].append(fi)
+        return [(p, q) for p, q in (u for u in edge_users.values() if len(u) == 2)
+                if p != q and owners[p] == owners[q]]
+    # the same pairs by sorting the edges' keys: each key's users are its first two uses
+    # in edge order (stable sort), the pairs ordered by the key's first use
+    EL = np.fromiter(map(len, faces), dtype=np.int64, count=len(faces))
+    EA = np.fromiter(chain.from_iterable(faces), dtype=np.int64, count=ne)
+    nxt = np.arange(1, ne + 1)
+    nxt[np.cumsum(EL) - 1] = np.cumsum(EL) - EL
+    EB = EA[nxt]
+    key = np.minimum(EA, EB) * nv + np.maximum(EA, EB)
+    order = np.argsort(key, kind="stable")
+    ks = key[order]
+    new = np.ones(ne, dtype=bool)  # where each key's run of uses starts, in sorted order
+    new[1:] = ks[1:] != ks[:-1]
+    starts = np.flatnonzero(new)
+    two = starts[np.diff(np.append(starts, ne)) == 2]  # the keys used exactly twice
+    EF = np.repeat(np.arange(len(faces)), EL)
+    P, Q = EF[order[two]], EF[order[two + 1]]
+    ow = np.asarray(owners)
+    ok = np.flatnonzero((P != Q) & (ow[P] == ow[Q]))
+    ok = ok[np.argsort(order[two[ok]], kind="stable")]
+    return list(zip(P[ok].tolist(), Q[ok].tolist()))
+
+
+def _wound(verts, f, s, n):
+    """Face ``f`` (edge sources ``s``) wound counter-clockwise about ``n``: the sum of
+    cross(P[k], P[k + 1]) and its dot with n, as _cross and _dot compute them."""
+    n0, n1, n2 = n
+    P = [verts[i] for i in f]
+    x0 = x1 = x2 = 0.0
+    for (a0, a1, a2), (b0, b1, b2) in zip(P, P[1:] + P[:1]):
+        x0 += a1 * b2 - a2 * b1
+        x1 += a2 * b0 - a0 * b2
+        x2 += a0 * b1 - a1 * b0
+    if x0 * n0 + x1 * n1 + x2 * n2 < 0:
+        return f[::-1], s[::-1][1:] + s[::-1][:1]
+    return list(f), list(s)
+
+
+def _union(verts, a, b, n, tol):
     """Union of two convex faces that share one chain of edges, if it is convex; else None.
 
-    Both faces are first wound counter-clockwise about ``n``; the union's boundary is a's
-    path from the chain's first vertex round to its last, then b's path back. ``wound``: a
-    dict keeping the faces as wound, for a caller that tries a face with several others."""
+    ``a``, ``b``: the faces and their edge sources, wound counter-clockwise about ``n``
+    (_wound); the union's boundary is a's path from the chain's first vertex round to its
+    last, then b's path back."""
     n0, n1, n2 = n
-
-    def ccw(f, s):
-        if wound is None:
-            return _wound(f, s)
-        key = (tuple(f), tuple(s), n)
-        w = wound.get(key)
-        if w is None:
-            w = wound[key] = _wound(f, s)
-        return w
-
-    def _wound(f, s):
-        # the sum of cross(P[k], P[k + 1]) and its dot with n, as _cross and _dot compute them
-        P = [verts[i] for i in f]
-        x0 = x1 = x2 = 0.0
-        for (a0, a1, a2), (b0, b1, b2) in zip(P, P[1:] + P[:1]):
-            x0 += a1 * b2 - a2 * b1
-            x1 += a2 * b0 - a0 * b2
-            x2 += a0 * b1 - a1 * b0
-        if x0 * n0 + x1 * n1 + x2 * n2 < 0:
-            return f[::-1], s[::-1][1:] + s[::-1][:1]
-        return list(f), list(s)
-
-    fa, sa = ccw(fa, sa)
-    fb, sb = ccw(fb, sb)
+    fa, sa = a
+    fb, sb = b
     ma, mb = len(fa), len(fb)
     a_edges = set(zip(fa, fa[1:] + fa[:1]))
     sh = [(q, p) in a_edges for p, q in zip(fb, fb[1:] + fb[:1])]  # b's edge i shared (reversed)
@@ -2787,12 +2817,24 @@ def _union(verts, fa, sa, fb, sb, n, tol, wound=None):
     pos_a = {v: i for i, v in enumerate(fa)}
     if first not in pos_a or last not in pos_a:
         return None
+    if len(pos_a) == ma and first != last:
+        # the union is most often refused at the corners at the ends of the chain: tested
+        # first, from their neighbours on a and b (as the union's boundary has them, when
+        # a's vertices are distinct; the test of every corner below repeats them)
+        i0, il = pos_a[first], pos_a[last]
+        for p, q, r in ((fb[s0 - 1], first, fa[(i0 + 1) % ma]), (fa[il - 1], last, fb[(e + 2) % mb])):
+            (p0, p1, p2), (q0, q1, q2), (r0, r1, r2) = verts[p], verts[q], verts[r]
+            a0, a1, a2 = q0 - p0, q1 - p1, q2 - p2
+            b0, b1, b2 = r0 - q0, r1 - q1, r2 - q2
+            la = math.sqrt(a0 * a0 + a1 * a1 + a2 * a2)
+            lb = math.sqrt(b0 * b0 + b1 * b1 + b2 * b2)
+            if (a1 * b2 - a2 * b1) * n0 + (a2 * b0 - a0 * b2) * n1 + (a0 * b1 - a1 * b0) * n2 < -tol * (la + lb):
+                return None
     out, out_s = [], []
     i = pos_a[first]
     while fa[i] != last:
         out.append(fa[i]); out_s.append(sa[i])
         i = (i + 1) % ma
-    at_last = len(out)  # where b's path starts: at ``last``
     j = (e + 1) % mb
     while j != s0:
         out.append(fb[j]); out_s.append(sb[j])
@@ -2800,17 +2842,6 @@ def _union(verts, fa, sa, fb, sb, n, tol, wound=None):
     if len(out) < 3 or len(set(out)) != len(out):
         return None
     P = [verts[i] for i in out]
-    # the other corners are corners of a or b: the union is most often refused at the ends
-    # of the chain (``first`` at 0, ``last`` where b's path starts), tried first
-    m = len(P)
-    for c in (0, at_last):
-        (p0, p1, p2), (q0, q1, q2), (r0, r1, r2) = P[c - 1], P[c], P[(c + 1) % m]
-        a0, a1, a2 = q0 - p0, q1 - p1, q2 - p2
-        b0, b1, b2 = r0 - q0, r1 - q1, r2 - q2
-        la = math.sqrt(a0 * a0 + a1 * a1 + a2 * a2)
-        lb = math.sqrt(b0 * b0 + b1 * b1 + b2 * b2)
-        if (a1 * b2 - a2 * b1) * n0 + (a2 * b0 - a0 * b2) * n1 + (a0 * b1 - a1 * b0) * n2 < -tol * (la + lb):
-            return None
     # every corner turns left within tol (_sub, _norm, _cross and _dot inlined, same order)
     E = [(q0 - p0, q1 - p1, q2 - p2) for (p0, p1, p2), (q0, q1, q2) in zip(P, P[1:] + P[:1])]
     L = [math.sqrt(e0 * e0 + e1 * e1 + e2 * e2) for e0, e1, e2 in E]

@@ -2854,14 +2854,9 @@ def _union(verts, a, b, n, tol):
 def _orient(verts, faces, srcs):
     """Consistent winding across manifold edges; closed components outwards."""
     from collections import deque
-    edge_faces: Dict[tuple, list] = defaultdict(list)
-    for fi, f in enumerate(faces):
-        for a, b in zip(f, f[1:] + f[:1]):
-            if a < b:
-                edge_faces[(a, b)].append((fi, True))
-            else:
-                edge_faces[(b, a)].append((fi, False))
+    nb, whole = _face_neighbours(faces, len(verts))
     flip = [None] * len(faces)
+    closed_comps = []
     for seed in range(len(faces)):
         if flip[seed] is not None:
             continue
@@ -2871,37 +2866,155 @@ def _orient(verts, faces, srcs):
         closed = True
         while queue:
             fi = queue.popleft()
-            f = faces[fi]
+            if not whole[fi]:
+                closed = False
             ffi = flip[fi]
-            for a, b in zip(f, f[1:] + f[:1]):
-                users = edge_faces[(a, b) if a < b else (b, a)]
-                if len(users) != 2 or users[0][0] == users[1][0]:
-                    closed = False
-                    continue
-                g, gdir = users[1] if users[0][0] == fi else users[0]
-                want = not ((a < b) ^ ffi)
+            for g, same in nb[fi]:
                 if flip[g] is None:
-                    flip[g] = gdir ^ want
+                    # g's winding opposite fi's along the edge: flipped unless fi's is
+                    flip[g] = ffi ^ same
                     comp.append(g)
                     queue.append(g)
         if closed:
-            # every face's fan of triangles, crossed in one go (np.cross works row by row)
-            fs = [faces[fi][::-1] if flip[fi] else faces[fi] for fi in comp]
-            i0 = np.array([f[0] for f in fs for _ in range(len(f) - 2)], dtype=np.int64)
-            i1 = np.array([v for f in fs for v in f[1:-1]], dtype=np.int64)
-            i2 = np.array([v for f in fs for v in f[2:]], dtype=np.int64)
-            cr = np.cross(verts[i1] - verts[i0], verts[i2] - verts[i0])
-            vol = 0.0
-            s = 0
-            for f in fs:
-                e = s + len(f) - 2
-                vol += float((cr[s:e] @ verts[f[0]]).sum())
-                s = e
-            if vol < 0:
-                for fi in comp:
-                    flip[fi] = not flip[fi]
+            closed_comps.append(comp)
+    for comp, inward in zip(closed_comps, _shells_inward(verts, faces, flip, closed_comps)):
+        if inward:
+            for fi in comp:
+                flip[fi] = not flip[fi]
     for fi, fl in enumerate(flip):
         if fl:
             faces[fi] = faces[fi][::-1]
             s = srcs[fi]
             srcs[fi] = s[::-1][1:] + s[::-1][:1]
+
+
+def _face_neighbours(faces, nv):
+    """Each face's neighbours across its edges used by exactly two faces (edge by edge):
+    [(g, whether g runs along the edge the same way)], and whether every edge of the face
+    is such an edge (used by exactly two faces, not twice by one)."""
+    ne = sum(map(len, faces))
+    if ne < 400:
+        # few edges: a dict of the edges' users (numpy's fixed cost per call would dominate)
+        edge_faces: Dict[tuple, list] = defaultdict(list)
+        for fi, f in enumerate(faces):
+            for a, b in zip(f, f[1:] + f[:1]):
+                if a < b:
+                    edge_faces[(a, b)].append((fi, True))
+                else:
+                    edge_faces[(b, a)].append((fi, False))
+        nb, whole = [], []
+        for fi, f in enumerate(faces):
+            out = []
+            ok = True
+            for a, b in zip(f, f[1:] + f[:1]):
+                users = edge_faces[(a, b) if a < b else (b, a)]
+                if len(users) != 2 or users[0][0] == users[1][0]:
+                    ok = False
+                    continue
+                g, gdir = users[1] if users[0][0] == fi else users[0]
+                out.append((g, gdir == (a < b)))
+            nb.append(out)
+            whole.append(ok)
+        return nb, whole
+    # the same by sorting the edges' keys (stable): an edge used twice pairs its two uses
+    EL = np.fromiter(map(len, faces), dtype=np.int64, count=len(faces))
+    EA = np.fromiter(chain.from_iterable(faces), dtype=np.int64, count=ne)
+    nxt = np.arange(1, ne + 1)
+    nxt[np.cumsum(EL) - 1] = np.cumsum(EL) - EL
+    EB = EA[nxt]
+    EF = np.repeat(np.arange(len(faces)), EL)
+    key = np.minimum(EA, EB) * nv + np.maximum(EA, EB)
+    order = np.argsort(key, kind="stable")
+    ks = key[order]
+    new = np.ones(ne, dtype=bool)
+    new[1:] = ks[1:] != ks[:-1]
+    starts = np.flatnonzero(new)
+    size = np.diff(np.append(starts, ne))
+    two = starts[size == 2]
+    u, w = order[two], order[two + 1]  # the two uses of each edge used twice
+    good = EF[u] != EF[w]
+    u, w = u[good], w[good]
+    other = np.full(ne, -1, dtype=np.int64)
+    other[u] = EF[w]
+    other[w] = EF[u]
+    fwd = EA < EB
+    same = np.zeros(ne, dtype=bool)
+    same[u] = same[w] = fwd[u] == fwd[w]
+    bad = other < 0
+    whole = (np.bincount(EF[bad], minlength=len(faces)) == 0).tolist()
+    ol, sl, bl = other.tolist(), same.tolist(), bad.tolist()
+    nb = []
+    b = 0
+    for e in np.cumsum(EL).tolist():
+        nb.append([(g, s) for g, s, x in zip(ol[b:e], sl[b:e], bl[b:e]) if not x])
+        b = e
+    return nb, whole
+
+
+def _shells_inward(verts, faces, flip, comps):
+    """For each closed component (faces, each wound as ``flip`` says), whether its volume
+    is negative, the volume summed as ``_fan_volume`` sums it.
+
+    Only the sign matters: it is read from an estimate (any summation order) wherever the
+    estimate is farther from zero than the rounding errors of both sums could make up (the
+    classic bound: (N + 8) u per triangle's sum of absolute products, doubled with room to
+    spare); ``_fan_volume`` decides the others (a flat or tiny component)."""
+    if not comps:
+        return []
+    fs = [[faces[fi][::-1] if flip[fi] else faces[fi] for fi in comp] for comp in comps]
+    ntri = [sum(len(f) - 2 for f in c) for c in fs]
+    u = 2.0 ** -53
+    if sum(ntri) < 64:
+        # few triangles: plain floats (numpy's fixed cost per call would dominate)
+        vt = verts.tolist()
+        est = []
+        for c, nt in zip(fs, ntri):
+            vol = mag = 0.0
+            for f in c:
+                p0, p1, p2 = vt[f[0]]
+                for i, j in zip(f[1:-1], f[2:]):
+                    q0, q1, q2 = vt[i]
+                    r0, r1, r2 = vt[j]
+                    d0, d1, d2 = q0 - p0, q1 - p1, q2 - p2
+                    e0, e1, e2 = r0 - p0, r1 - p1, r2 - p2
+                    vol += (d1 * e2 - d2 * e1) * p0 + (d2 * e0 - d0 * e2) * p1 + (d0 * e1 - d1 * e0) * p2
+                    mag += (abs(d1 * e2) + abs(d2 * e1)) * abs(p0) + (abs(d2 * e0) + abs(d0 * e2)) * abs(p1) \
+                        + (abs(d0 * e1) + abs(d1 * e0)) * abs(p2)
+            est.append((vol, mag))
+    else:
+        i0 = np.array([f[0] for c in fs for f in c for _ in range(len(f) - 2)], dtype=np.int64)
+        i1 = np.array([v for c in fs for f in c for v in f[1:-1]], dtype=np.int64)
+        i2 = np.array([v for c in fs for f in c for v in f[2:]], dtype=np.int64)
+        ci = np.repeat(np.arange(len(comps)), ntri)
+        P = verts[i0]
+        D, E = verts[i1] - P, verts[i2] - P
+        vol = np.bincount(ci, weights=(np.cross(D, E) * P).sum(axis=1), minlength=len(comps))
+        aD, aE = np.abs(D), np.abs(E)
+        mag = np.bincount(ci, weights=(aD[:, 1] * aE[:, 2] + aD[:, 2] * aE[:, 1]) * np.abs(P[:, 0])
+                          + (aD[:, 2] * aE[:, 0] + aD[:, 0] * aE[:, 2]) * np.abs(P[:, 1])
+                          + (aD[:, 0] * aE[:, 1] + aD[:, 1] * aE[:, 0]) * np.abs(P[:, 2]),
+                          minlength=len(comps))
+        est = zip(vol.tolist(), mag.tolist())
+    out = []
+    for c, nt, (vol, mag) in zip(fs, ntri, est):
+        if abs(vol) > 4.0 * (nt + 8) * u * mag + 1e-300:
+            out.append(vol < 0)
+        else:
+            out.append(_fan_volume(verts, c) < 0)
+    return out
+
+
+def _fan_volume(verts, fs):
+    """The volume (times 6) of the closed faces ``fs``: every face's fan of triangles,
+    crossed in one go (np.cross works row by row), summed face by face."""
+    i0 = np.array([f[0] for f in fs for _ in range(len(f) - 2)], dtype=np.int64)
+    i1 = np.array([v for f in fs for v in f[1:-1]], dtype=np.int64)
+    i2 = np.array([v for f in fs for v in f[2:]], dtype=np.int64)
+    cr = np.cross(verts[i1] - verts[i0], verts[i2] - verts[i0])
+    vol = 0.0
+    s = 0
+    for f in fs:
+        e = s + len(f) - 2
+        vol += float((cr[s:e] @ verts[f[0]]).sum())
+        s = e
+    return vol

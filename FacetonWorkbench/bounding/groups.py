@@ -2417,14 +2417,29 @@ def _rebuild(U: _Unit, pc: _Pieces, keep, whole=frozenset()):
 # ------------------------------------------------------------------------------------------
 def _assemble(ctx: _Context, units: List[_Unit], lines) -> Mesh:
     merge = ctx.merge
-    # the units' used vertices, numbered in order of first use (unit by unit, face by face)
+    # the units' used vertices, numbered in order of first use (unit by unit, face by face):
+    # a dict (in order of insertion) for a unit's first few thousand uses, where numpy's
+    # unique and argsort cost more than the loop
     parts, faces, owners, srcs = [], [], [], []
     nv = 0
     for U in units:
         if not U.faces:
             continue
-        L = np.fromiter(map(len, U.faces), dtype=np.int64, count=len(U.faces))
-        flat_ids = np.fromiter(chain.from_iterable(U.faces), dtype=np.int64, count=int(L.sum()))
+        n_use = sum(map(len, U.faces))
+        if n_use < 4000:
+            first_use: Dict[int, int] = {}
+            for f in U.faces:
+                for v in f:
+                    if v not in first_use:
+                        first_use[v] = nv + len(first_use)
+            parts.append(U.Va[list(first_use)])
+            for f, o, s_ in zip(U.faces, U.owner, U.src):
+                faces.append([first_use[v] for v in f])
+                owners.append(o)
+                srcs.append(list(s_))
+            nv += len(first_use)
+            continue
+        flat_ids = np.fromiter(chain.from_iterable(U.faces), dtype=np.int64, count=n_use)
         uq, first, inv_u = np.unique(flat_ids, return_index=True, return_inverse=True)
         order_u = np.argsort(first, kind="stable")   # unique ids by first use
         rank_u = np.empty(len(uq), dtype=np.int64)

@@ -2462,11 +2462,9 @@ def _assemble(ctx: _Context, units: List[_Unit], lines) -> Mesh:
     uniq, inverse = np.unique(lab, return_inverse=True)
     verts = flat[uniq]
     inv = inverse.tolist()
-    out_f, out_o, out_s = [], [], []
     vt = [tuple(v) for v in verts.tolist()]
-    for f, o, s in zip(faces, owners, srcs):
-        for ids, ss in _clean([inv[i] for i in f], s, vt, ctx.Nt[o], merge):
-            out_f.append(ids); out_o.append(o); out_s.append(ss)
+    out_f, out_o, out_s = _clean_all(ctx, [[inv[i] for i in f] for f in faces], owners, srcs,
+                                     verts, vt)
     _t_junctions(ctx, verts, out_f, out_s, lines)
     _merge_coplanar(ctx, verts, out_f, out_o, out_s)
     # canonical order: by owner rank, then by smallest vertex (lexicographic)
@@ -2487,6 +2485,54 @@ def _assemble(ctx: _Context, units: List[_Unit], lines) -> Mesh:
     empty = tuple(n for n in group_names if n not in present)
     return Mesh(verts, [tuple(f) for f in out_f], names, box_faces=box,
                 edge_sources=[tuple(s) for s in out_s], empty=empty)
+
+
+def _clean_all(ctx, faces, owners, srcs, verts, vt):
+    """_clean of every face (its vertex ids after fusion), in order: (faces, owners, srcs).
+
+    Many faces: the faces with distinct vertices (nearly all) are tested at once, the
+    area and perimeter summed edge by edge in the same order (add.accumulate along a row
+    is sequential; the rows padded with zeros), the others one by one."""
+    merge = ctx.merge
+    out_f, out_o, out_s = [], [], []
+    if len(faces) < 200:
+        for f, o, s in zip(faces, owners, srcs):
+            for ids, ss in _clean(f, s, vt, ctx.Nt[o], merge):
+                out_f.append(ids); out_o.append(o); out_s.append(ss)
+        return out_f, out_o, out_s
+    simple = [len(set(f)) == len(f) and len(f) >= 3 for f in faces]
+    sf = [f for f, ok in zip(faces, simple) if ok]
+    keep = []
+    if sf:
+        L = np.fromiter(map(len, sf), dtype=np.int64, count=len(sf))
+        cap = int(L.max())
+        k = np.arange(cap)[None, :]
+        valid = k < L[:, None]
+        ids = _padded_ids(sf)
+        P = verts[ids]
+        Q = verts[ids[np.arange(len(sf))[:, None], np.where(k + 1 < L[:, None], k + 1, 0)]]
+        a0, a1, a2 = P[:, :, 0], P[:, :, 1], P[:, :, 2]
+        b0, b1, b2 = Q[:, :, 0], Q[:, :, 1], Q[:, :, 2]
+        e0, e1, e2 = b0 - a0, b1 - a1, b2 - a2
+
+        def total(t):  # the row's terms summed left to right, padding adding 0.0
+            return np.add.accumulate(np.where(valid, t, 0.0), axis=1)[:, -1]
+
+        x0 = total(a1 * b2 - a2 * b1)
+        x1 = total(a2 * b0 - a0 * b2)
+        x2 = total(a0 * b1 - a1 * b0)
+        per = total(np.sqrt(e0 * e0 + e1 * e1 + e2 * e2))
+        N = ctx.N[np.asarray([o for o, ok in zip(owners, simple) if ok], dtype=np.int64)]
+        keep = (~(np.abs(0.5 * (x0 * N[:, 0] + x1 * N[:, 1] + x2 * N[:, 2])) <= merge * per)).tolist()
+    ki = iter(keep)
+    for f, o, s, ok in zip(faces, owners, srcs, simple):
+        if ok:
+            if next(ki):
+                out_f.append(f); out_o.append(o); out_s.append(s)
+            continue
+        for ids, ss in _clean(f, s, vt, ctx.Nt[o], merge):
+            out_f.append(ids); out_o.append(o); out_s.append(ss)
+    return out_f, out_o, out_s
 
 
 def _clean(ids, srcs, vt, normal, merge):

@@ -2458,18 +2458,26 @@ def _assemble(ctx: _Context, units: List[_Unit], lines) -> Mesh:
     if not faces:
         return Mesh(np.zeros((0, 3)), [], [], empty=tuple(group_names))
     flat = np.concatenate(parts)
-    lab = clusters(flat, merge)
-    uniq, inverse = np.unique(lab, return_inverse=True)
+    if len(flat) <= 64:  # (every pair compared, as close_pairs does for so few points)
+        uniq, inv = _fuse_few(flat.tolist(), merge)
+    else:
+        lab = clusters(flat, merge)
+        uniq, inverse = np.unique(lab, return_inverse=True)
+        inv = inverse.tolist()
     verts = flat[uniq]
-    inv = inverse.tolist()
     vt = [tuple(v) for v in verts.tolist()]
     out_f, out_o, out_s = _clean_all(ctx, [[inv[i] for i in f] for f in faces], owners, srcs,
                                      verts, vt)
     _t_junctions(ctx, verts, out_f, out_s, lines)
-    _merge_coplanar(ctx, verts, out_f, out_o, out_s)
+    _merge_coplanar(ctx, vt, out_f, out_o, out_s)
     # canonical order: by owner rank, then by smallest vertex (lexicographic)
-    low = verts[_padded_ids(out_f)].min(axis=1).tolist()  # each face's smallest corner
-    rk = ctx.rank[np.asarray(out_o, dtype=np.int64)].tolist()
+    if len(out_f) < 64:  # few faces: plain min and indexing (numpy's cost per call dominates)
+        low = [tuple(map(min, zip(*[vt[v] for v in f]))) for f in out_f]
+        rank = ctx.rank
+        rk = [int(rank[o]) for o in out_o]
+    else:
+        low = verts[_padded_ids(out_f)].min(axis=1).tolist()  # each face's smallest corner
+        rk = ctx.rank[np.asarray(out_o, dtype=np.int64)].tolist()
     order = sorted(range(len(out_f)), key=lambda i: (rk[i], tuple(low[i])))
     out_f = [out_f[i] for i in order]
     out_o = [out_o[i] for i in order]
@@ -2485,6 +2493,48 @@ def _assemble(ctx: _Context, units: List[_Unit], lines) -> Mesh:
     empty = tuple(n for n in group_names if n not in present)
     return Mesh(verts, [tuple(f) for f in out_f], names, box_faces=box,
                 edge_sources=[tuple(s) for s in out_s], empty=empty)
+
+
+def _fuse_few(P, radius):
+    """For a few points ``P`` (tuples): (uniq, inv) as np.unique(clusters(P, radius),
+    return_inverse=True) gives them (as lists), in plain Python.
+
+    The pairs within ``radius`` by the test of spatial._within, (d0^2 + d2^2) + d1^2 <= r^2
+    (einsum's order for three products), looked at only where the x's differ by at most
+    2 r (farther, d0^2 alone exceeds r^2); each cluster labelled with its smallest index."""
+    n = len(P)
+    r2 = radius * radius
+    if not r2 > 1e-280:  # (a square that could underflow: numpy's way)
+        lab = clusters(np.asarray(P, dtype=float).reshape(-1, 3), radius)
+        uniq, inverse = np.unique(lab, return_inverse=True)
+        return uniq.tolist(), inverse.tolist()
+    far = 2.0 * radius
+    root = list(range(n))
+
+    def find(i):
+        while root[i] != i:
+            i = root[i]
+        return i
+
+    by_x = sorted(range(n), key=lambda i: P[i][0])
+    for k, i in enumerate(by_x):
+        p0, p1, p2 = P[i]
+        for j in by_x[k + 1:]:
+            q0, q1, q2 = P[j]
+            if q0 - p0 > far:
+                break
+            d0, d1, d2 = p0 - q0, p1 - q1, p2 - q2
+            if d0 * d0 + d2 * d2 + d1 * d1 <= r2:
+                a, b = find(i), find(j)
+                if a != b:  # the smaller index stays the root
+                    if a < b:
+                        root[b] = a
+                    else:
+                        root[a] = b
+    lab = [find(i) for i in range(n)]
+    uniq = sorted(set(lab))
+    at = {v: k for k, v in enumerate(uniq)}
+    return uniq, [at[v] for v in lab]
 
 
 def _clean_all(ctx, faces, owners, srcs, verts, vt):
@@ -2765,10 +2815,10 @@ def _first_rows(A: np.ndarray) -> np.ndarray:
     return first
 
 
-def _merge_coplanar(ctx, verts, faces, owners, srcs):
+def _merge_coplanar(ctx, vt, faces, owners, srcs):
     """Merge two faces of one faceton sharing an edge used by no other face, while the
-    union stays convex (G9). Faces are removed in place (lists shrink)."""
-    vt = [tuple(v) for v in verts.tolist()]
+    union stays convex (G9). Faces are removed in place (lists shrink). ``vt``: the
+    vertices as tuples."""
     nrm = {o: tuple(ctx.N[o].tolist()) for o in set(owners)}
     failed = set()  # pairs of faces (as they were) whose union is not convex: not retried
     # each face wound counter-clockwise (_wound) when first tried, kept until it changes

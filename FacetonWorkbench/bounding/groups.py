@@ -2819,7 +2819,7 @@ def _merge_coplanar(ctx, vt, faces, owners, srcs):
     """Merge two faces of one faceton sharing an edge used by no other face, while the
     union stays convex (G9). Faces are removed in place (lists shrink). ``vt``: the
     vertices as tuples."""
-    nrm = {o: tuple(ctx.N[o].tolist()) for o in set(owners)}
+    nrm = ctx.Nt  # the owners' normals as tuples
     failed = set()  # pairs of faces (as they were) whose union is not convex: not retried
     # each face wound counter-clockwise (_wound) when first tried, kept until it changes
     wound: List[Optional[tuple]] = [None] * len(faces)

@@ -2689,10 +2689,11 @@ def _t_junctions(ctx, verts, faces, srcs, lines):
         D2 += o1 * o1
         # the vertices on the lines, for the whole batch in one go (ascending per line)
         rows, cols = np.nonzero(D2 <= tol * tol)
+        tv = T[rows, cols]  # their positions along the lines
         b = 0
-        for r, e in enumerate(np.cumsum(np.bincount(rows, minlength=len(sel))).tolist()):
+        for e in np.cumsum(np.bincount(rows, minlength=len(sel))).tolist():
             if e - b >= 3:
-                on_lines.append((cols[b:e], T[r]))
+                on_lines.append((cols[b:e], tv[b:e]))
             b = e
     if not on_lines:
         return
@@ -2701,7 +2702,7 @@ def _t_junctions(ctx, verts, faces, srcs, lines):
     # by an earlier line, are looked at edge by edge (the others would be left as they are)
     cand_of = _edge_line_faces(faces, on_lines, len(verts), tol)
     changed_at: Dict[int, set] = {}  # vertex -> the faces changed so far that hold it
-    for li, (on, t) in enumerate(on_lines):
+    for li, (on, t_on) in enumerate(on_lines):
         onl = on.tolist()
         cand = cand_of.get(li, set())
         for v in onl:
@@ -2711,7 +2712,7 @@ def _t_junctions(ctx, verts, faces, srcs, lines):
         if not cand:
             continue
         onset = set(onl)
-        tl = t[on].tolist()
+        tl = t_on.tolist()
         tv = dict(zip(onl, tl))
         along = sorted(zip(tl, onl))  # (position, vertex) in order along the line
         ts = [x for x, _ in along]
@@ -2756,15 +2757,14 @@ def _t_junctions(ctx, verts, faces, srcs, lines):
 
 
 def _edge_line_faces(faces, on_lines, nv, tol):
-    """For each line (index into ``on_lines``: (its vertices, their positions t)), the
-    faces with an edge whose two ends are on the line and which holds a vertex of the
-    line strictly inside (positions within ``tol`` of the ends excluded): {line: faces}.
+    """For each line (index into ``on_lines``: (its vertices, their positions)), the faces
+    with an edge whose two ends are on the line and which holds a vertex of the line
+    strictly inside (positions within ``tol`` of the ends excluded): {line: faces}.
 
     All lines at once (a few numpy calls in all, instead of some ten per line): each
     edge is joined to the lines through its first end, kept where its other end is on the
-    line too, and the line's positions inside the edge are counted by sorting the edge
-    ends' bounds among the line's positions (a bound sorted before or after equal
-    positions, as searchsorted's 'left' and 'right' count them)."""
+    line too, and compared with every position on the line (in rows padded with NaN,
+    which compares false)."""
     EL = np.fromiter(map(len, faces), dtype=np.int64, count=len(faces))
     EA = np.fromiter(chain.from_iterable(faces), dtype=np.int64, count=int(EL.sum()))
     nxt = np.arange(1, len(EA) + 1)
@@ -2774,7 +2774,7 @@ def _edge_line_faces(faces, on_lines, nv, tol):
     n_on = [len(on) for on, _ in on_lines]
     LID = np.repeat(np.arange(len(on_lines)), n_on)  # the lines' vertices, line by line
     VID = np.concatenate([on for on, _ in on_lines])
-    TT = np.concatenate([t[on] for on, t in on_lines])
+    TT = np.concatenate([t for _, t in on_lines])
     key = LID * nv + VID  # ascending: each line's vertices are ascending
     by_v = np.argsort(VID, kind="stable")
     vcount = np.bincount(VID, minlength=nv)
@@ -2786,20 +2786,26 @@ def _edge_line_faces(faces, on_lines, nv, tol):
     ma = by_v[np.arange(len(pe)) - np.repeat(np.cumsum(c) - c, c) + np.repeat(vstart[EA[e]], c)]
     L = LID[ma]
     kb = L * nv + EB[pe]
-    mb = np.minimum(np.searchsorted(key, kb), len(key) - 1)
-    hit = key[mb] == kb
+    if len(on_lines) * nv <= 4000000:  # (line, vertex) -> its row, looked up in a table
+        at = np.full(len(on_lines) * nv, -1, dtype=np.int64)
+        at[key] = np.arange(len(key))
+        mb = at[kb]
+        hit = mb >= 0
+    else:
+        mb = np.minimum(np.searchsorted(key, kb), len(key) - 1)
+        hit = key[mb] == kb
     pe, L, ta, tb = pe[hit], L[hit], TT[ma[hit]], TT[mb[hit]]
-    # per pair: (positions < max(ta, tb) - tol) > (positions <= min(ta, tb) + tol)
-    npair = len(pe)
-    lines_ = np.concatenate([LID, L, L])
-    vals = np.concatenate([TT, np.maximum(ta, tb) - tol, np.minimum(ta, tb) + tol])
-    kind = np.concatenate([np.ones(len(TT), np.int64), np.zeros(npair, np.int64),
-                           np.full(npair, 2, np.int64)])
-    order = np.lexsort((kind, vals, lines_))
-    below = np.empty(len(order), dtype=np.int64)
-    below[order] = np.cumsum(kind[order] == 1)  # the lines' positions sorted up to here
-    n_t = len(TT)
-    inner = below[n_t:n_t + npair] > below[n_t + npair:]
+    # a position x on the line with min(ta, tb) + tol < x < max(ta, tb) - tol (as the
+    # searchsorted counts of positions below both bounds differ); pairs in chunks of
+    # about a million comparisons
+    width = max(n_on)
+    TP = np.full((len(on_lines), width), np.nan)
+    TP[LID, np.arange(len(LID)) - np.repeat(np.cumsum(n_on) - n_on, n_on)] = TT
+    lo, hi = np.minimum(ta, tb) + tol, np.maximum(ta, tb) - tol
+    step = max(1, 1000000 // width)
+    inner = np.concatenate([((TP[L[i:i + step]] > lo[i:i + step, None]) &
+                             (TP[L[i:i + step]] < hi[i:i + step, None])).any(axis=1)
+                            for i in range(0, len(pe), step)] or [np.zeros(0, dtype=bool)])
     cand_of: Dict[int, set] = {}
     for li, fi in zip(L[inner].tolist(), EF[pe[inner]].tolist()):
         cand_of.setdefault(li, set()).add(fi)

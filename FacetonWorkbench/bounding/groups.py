@@ -2666,35 +2666,41 @@ def _t_junctions(ctx, verts, faces, srcs, lines):
     # (+ 0.0: a rounded -0.0 is the key 0.0, as Python compares them)
     keep = _first_rows(np.hstack([np.round(U / 1e-9), np.round((X0 - U * ux[:, None]) / tol)]) + 0.0).tolist()
     # the vertices on each line (within tol) and their positions along it, for all lines
-    # in a few batches (the same arithmetic as line by line)
-    on_lines = []
+    # in a few batches (the same arithmetic as line by line), kept in the lines' order
+    found = {}
     # batches of some 20,000 (line, vertex) pairs: arrays of a few hundred kB, which the
     # allocator reuses (batches ten times larger were mapped afresh each time, twice as
-    # slow); each line's arithmetic is the same whatever the batch
+    # slow); each line's arithmetic is the same whatever the batch. A batch's lines share
+    # the coordinate j in which their direction is smallest: the offset's j-th component
+    # alone (o_j, as below) already rules out nearly every vertex, since |o_j| > 2 tol
+    # makes D2 >= o_j^2 > tol^2 (sums of squares round upwards of each term)
     step = max(1, 20000 // max(1, len(verts)))
-    for c in range(0, len(keep), step):
-        sel = keep[c:c + step]
-        Xs, Us = X0[sel], U[sel]
-        # W = verts - x0 per line, filled one coordinate at a time (the same subtractions as
-        # the broadcast over the last axis of 3, which is several times slower); T from it
-        W = np.empty((len(sel), len(verts), 3))
-        for j in range(3):
-            np.subtract(verts[:, j], Xs[:, j, None], out=W[:, :, j])
-        T = np.matmul(W, Us[:, :, None])[:, :, 0]
-        # D2 = |W - T u|^2 as einsum("lij,lij->li") of the offsets sums it, (o0^2 + o2^2) +
-        # o1^2, from one array per coordinate
-        o0, o1, o2 = (W[:, :, j] - T * Us[:, j, None] for j in range(3))
-        D2 = o0 * o0
-        D2 += o2 * o2
-        D2 += o1 * o1
-        # the vertices on the lines, for the whole batch in one go (ascending per line)
-        rows, cols = np.nonzero(D2 <= tol * tol)
-        tv = T[rows, cols]  # their positions along the lines
-        b = 0
-        for e in np.cumsum(np.bincount(rows, minlength=len(sel))).tolist():
-            if e - b >= 3:
-                on_lines.append((cols[b:e], tv[b:e]))
-            b = e
+    jmin = np.argmin(np.abs(U[keep]), axis=1).tolist()
+    screen = 2.0 * tol if tol * tol > 1e-280 else np.inf  # (a square that could underflow)
+    for jj in range(3):
+        group = [li for li, j in zip(keep, jmin) if j == jj]
+        for c in range(0, len(group), step):
+            sel = group[c:c + step]
+            Xs, Us = X0[sel], U[sel]
+            # W = verts - x0 per line, filled one coordinate at a time (the same subtractions
+            # as the broadcast over the last axis of 3, which is several times slower); T
+            W = np.empty((len(sel), len(verts), 3))
+            for j in range(3):
+                np.subtract(verts[:, j], Xs[:, j, None], out=W[:, :, j])
+            T = np.matmul(W, Us[:, :, None])[:, :, 0]
+            rows, cols = np.nonzero(np.abs(W[:, :, jj] - T * Us[:, jj, None]) <= screen)
+            # D2 = |W - T u|^2 as einsum("lij,lij->li") of the offsets sums it, (o0^2 +
+            # o2^2) + o1^2, for the pairs left
+            Wc, tv, Uc = W[rows, cols], T[rows, cols], Us[rows]
+            o0, o1, o2 = (Wc[:, j] - tv * Uc[:, j] for j in range(3))
+            ok = o0 * o0 + o2 * o2 + o1 * o1 <= tol * tol
+            rows, cols, tv = rows[ok], cols[ok], tv[ok]  # (ascending per line)
+            b = 0
+            for li, e in zip(sel, np.cumsum(np.bincount(rows, minlength=len(sel))).tolist()):
+                if e - b >= 3:
+                    found[li] = (cols[b:e], tv[b:e])
+                b = e
+    on_lines = [found[li] for li in keep if li in found]
     if not on_lines:
         return
     # every edge of the faces as they came, to find for all lines at once the faces with an

@@ -2976,28 +2976,28 @@ def _union(verts, a, b, n, tol):
 
 def _orient(verts, faces, srcs):
     """Consistent winding across manifold edges; closed components outwards."""
-    from collections import deque
-    nb, whole = _face_neighbours(faces, len(verts))
+    other, same, start = _face_neighbours(faces, len(verts))
     flip = [None] * len(faces)
     closed_comps = []
     for seed in range(len(faces)):
         if flip[seed] is not None:
             continue
         flip[seed] = False
-        comp = [seed]
-        queue = deque([seed])
+        comp = [seed]  # (also the queue: faces are taken in the order they join)
         closed = True
-        while queue:
-            fi = queue.popleft()
-            if not whole[fi]:
-                closed = False
+        k = 0
+        while k < len(comp):
+            fi = comp[k]
+            k += 1
             ffi = flip[fi]
-            for g, same in nb[fi]:
-                if flip[g] is None:
+            for e in range(start[fi], start[fi + 1]):
+                g = other[e]
+                if g < 0:
+                    closed = False
+                elif flip[g] is None:
                     # g's winding opposite fi's along the edge: flipped unless fi's is
-                    flip[g] = ffi ^ same
+                    flip[g] = ffi ^ same[e]
                     comp.append(g)
-                    queue.append(g)
         if closed:
             closed_comps.append(comp)
     for comp, inward in zip(closed_comps, _shells_inward(verts, faces, flip, closed_comps)):
@@ -3012,10 +3012,14 @@ def _orient(verts, faces, srcs):
 
 
 def _face_neighbours(faces, nv):
-    """Each face's neighbours across its edges used by exactly two faces (edge by edge):
-    [(g, whether g runs along the edge the same way)], and whether every edge of the face
-    is such an edge (used by exactly two faces, not twice by one)."""
+    """For every edge of every face (face by face, edge by edge; face fi's edges at
+    ``start[fi]:start[fi + 1]``): the other face using it if exactly two faces do (else
+    -1, also for an edge used twice by one face), and whether that face runs along it
+    the same way: (other, same, start) as lists."""
     ne = sum(map(len, faces))
+    start = [0]
+    for f in faces:
+        start.append(start[-1] + len(f))
     if ne < 400:
         # few edges: a dict of the edges' users (numpy's fixed cost per call would dominate)
         edge_faces: Dict[tuple, list] = defaultdict(list)
@@ -3025,20 +3029,16 @@ def _face_neighbours(faces, nv):
                     edge_faces[(a, b)].append((fi, True))
                 else:
                     edge_faces[(b, a)].append((fi, False))
-        nb, whole = [], []
+        other, same = [], []
         for fi, f in enumerate(faces):
-            out = []
-            ok = True
             for a, b in zip(f, f[1:] + f[:1]):
                 users = edge_faces[(a, b) if a < b else (b, a)]
                 if len(users) != 2 or users[0][0] == users[1][0]:
-                    ok = False
+                    other.append(-1); same.append(False)
                     continue
                 g, gdir = users[1] if users[0][0] == fi else users[0]
-                out.append((g, gdir == (a < b)))
-            nb.append(out)
-            whole.append(ok)
-        return nb, whole
+                other.append(g); same.append(gdir == (a < b))
+        return other, same, start
     # the same by sorting the edges' keys (stable): an edge used twice pairs its two uses
     EL = np.fromiter(map(len, faces), dtype=np.int64, count=len(faces))
     EA = np.fromiter(chain.from_iterable(faces), dtype=np.int64, count=ne)
@@ -3052,8 +3052,7 @@ def _face_neighbours(faces, nv):
     new = np.ones(ne, dtype=bool)
     new[1:] = ks[1:] != ks[:-1]
     starts = np.flatnonzero(new)
-    size = np.diff(np.append(starts, ne))
-    two = starts[size == 2]
+    two = starts[np.diff(np.append(starts, ne)) == 2]
     u, w = order[two], order[two + 1]  # the two uses of each edge used twice
     good = EF[u] != EF[w]
     u, w = u[good], w[good]
@@ -3063,15 +3062,7 @@ def _face_neighbours(faces, nv):
     fwd = EA < EB
     same = np.zeros(ne, dtype=bool)
     same[u] = same[w] = fwd[u] == fwd[w]
-    bad = other < 0
-    whole = (np.bincount(EF[bad], minlength=len(faces)) == 0).tolist()
-    ol, sl, bl = other.tolist(), same.tolist(), bad.tolist()
-    nb = []
-    b = 0
-    for e in np.cumsum(EL).tolist():
-        nb.append([(g, s) for g, s, x in zip(ol[b:e], sl[b:e], bl[b:e]) if not x])
-        b = e
-    return nb, whole
+    return other.tolist(), same.tolist(), start
 
 
 def _shells_inward(verts, faces, flip, comps):

@@ -3076,7 +3076,7 @@ def _shells_inward(verts, faces, flip, comps):
     if not comps:
         return []
     fs = [[faces[fi][::-1] if flip[fi] else faces[fi] for fi in comp] for comp in comps]
-    ntri = [sum(len(f) - 2 for f in c) for c in fs]
+    ntri = [sum(max(len(f) - 2, 0) for f in c) for c in fs]
     u = 2.0 ** -53
     if sum(ntri) < 64:
         # few triangles: plain floats (numpy's fixed cost per call would dominate)
@@ -3096,9 +3096,14 @@ def _shells_inward(verts, faces, flip, comps):
                         + (abs(d0 * e1) + abs(d1 * e0)) * abs(p2)
             est.append((vol, mag))
     else:
-        i0 = np.array([f[0] for c in fs for f in c for _ in range(len(f) - 2)], dtype=np.int64)
-        i1 = np.array([v for c in fs for f in c for v in f[1:-1]], dtype=np.int64)
-        i2 = np.array([v for c in fs for f in c for v in f[2:]], dtype=np.int64)
+        # every face's fan of triangles (f[0], f[j + 1], f[j + 2]), from the faces end to end
+        flat = [f for c in fs for f in c]
+        L = np.fromiter(map(len, flat), dtype=np.int64, count=len(flat))
+        FA = np.fromiter(chain.from_iterable(flat), dtype=np.int64, count=int(L.sum()))
+        nt = np.maximum(L - 2, 0)
+        base = np.repeat(np.cumsum(L) - L, nt)
+        j = np.arange(int(nt.sum())) - np.repeat(np.cumsum(nt) - nt, nt)
+        i0, i1, i2 = FA[base], FA[base + 1 + j], FA[base + 2 + j]
         ci = np.repeat(np.arange(len(comps)), ntri)
         P = verts[i0]
         D, E = verts[i1] - P, verts[i2] - P

@@ -2819,12 +2819,18 @@ def _edge_line_faces(faces, on_lines, nv, tol):
 
 
 def _first_rows(A: np.ndarray) -> np.ndarray:
-    """Indices of the first of each set of rows of ``A`` equal bit for bit, ascending."""
+    """Indices of the first of each set of rows of ``A`` equal bit for bit, ascending.
+
+    The rows' bits as integers, sorted column by column (lexsort is stable: equal rows
+    keep their order, the first leads), which is cheaper than np.unique of the rows as
+    opaque records."""
     A = np.ascontiguousarray(A)
-    _, first = np.unique(A.view(np.dtype((np.void, A.dtype.itemsize * A.shape[1]))).ravel(),
-                         return_index=True)
-    first.sort()
-    return first
+    I = A.view(np.dtype("i%d" % A.dtype.itemsize))
+    order = np.lexsort(I.T[::-1])
+    S = I[order]
+    lead = np.ones(len(S), dtype=bool)
+    lead[1:] = (S[1:] != S[:-1]).any(axis=1)
+    return np.sort(order[lead])
 
 
 def _merge_coplanar(ctx, vt, faces, owners, srcs):

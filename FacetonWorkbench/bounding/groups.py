@@ -2419,12 +2419,14 @@ def _assemble(ctx: _Context, units: List[_Unit], lines) -> Mesh:
     merge = ctx.merge
     # the units' used vertices, numbered in order of first use (unit by unit, face by face):
     # a dict (in order of insertion) for a unit's first few thousand uses, where numpy's
-    # unique and argsort cost more than the loop
-    parts, faces, owners, srcs = [], [], [], []
-    nv = 0
+    # unique and argsort cost more than the loop; the rows picked from all the units'
+    # vertex arrays at once
+    arrays, picks, faces, owners, srcs = [], [], [], [], []
+    nv = base = 0
     for U in units:
         if not U.faces:
             continue
+        arrays.append(U.Va)
         n_use = sum(map(len, U.faces))
         if n_use < 4000:
             first_use: Dict[int, int] = {}
@@ -2432,19 +2434,20 @@ def _assemble(ctx: _Context, units: List[_Unit], lines) -> Mesh:
                 for v in f:
                     if v not in first_use:
                         first_use[v] = nv + len(first_use)
-            parts.append(U.Va[list(first_use)])
+            picks.extend([base + v for v in first_use])
             for f, o, s_ in zip(U.faces, U.owner, U.src):
                 faces.append([first_use[v] for v in f])
                 owners.append(o)
                 srcs.append(list(s_))
             nv += len(first_use)
+            base += len(U.Va)
             continue
         flat_ids = np.fromiter(chain.from_iterable(U.faces), dtype=np.int64, count=n_use)
         uq, first, inv_u = np.unique(flat_ids, return_index=True, return_inverse=True)
         order_u = np.argsort(first, kind="stable")   # unique ids by first use
         rank_u = np.empty(len(uq), dtype=np.int64)
         rank_u[order_u] = np.arange(len(uq))
-        parts.append(U.Va[uq[order_u]])
+        picks.extend((uq[order_u] + base).tolist())
         new_ids = (rank_u[inv_u.reshape(-1)] + nv).tolist()
         b = 0
         for f, o, s_ in zip(U.faces, U.owner, U.src):
@@ -2454,10 +2457,11 @@ def _assemble(ctx: _Context, units: List[_Unit], lines) -> Mesh:
             srcs.append(list(s_))
             b = e
         nv += len(uq)
+        base += len(U.Va)
     group_names = sorted({ctx.names[k] for U in units for k in _unit_facetons(U)})
     if not faces:
         return Mesh(np.zeros((0, 3)), [], [], empty=tuple(group_names))
-    flat = np.concatenate(parts)
+    flat = np.concatenate(arrays)[picks]
     if len(flat) <= 64:  # (every pair compared, as close_pairs does for so few points)
         uniq, inv = _fuse_few(flat.tolist(), merge)
     else:

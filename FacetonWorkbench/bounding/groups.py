@@ -2677,7 +2677,7 @@ def _t_junctions(ctx, verts, faces, srcs, lines):
     # slow); each line's arithmetic is the same whatever the batch. A batch's lines share
     # the coordinate j in which their direction is smallest: the offset's j-th component
     # alone (o_j, as below) already rules out nearly every vertex, since |o_j| > 2 tol
-    # makes D2 >= o_j^2 > tol^2 (sums of squares round upwards of each term)
+    # makes D2 >= o_j^2 > tol^2 (a rounded sum of non-negative terms is at least each)
     step = max(1, 20000 // max(1, len(verts)))
     jmin = np.argmin(np.abs(U[keep]), axis=1).tolist()
     screen = 2.0 * tol if tol * tol > 1e-280 else np.inf  # (a square that could underflow)
@@ -2829,9 +2829,9 @@ def _first_rows(A: np.ndarray) -> np.ndarray:
     keep their order, the first leads), which is cheaper than np.unique of the rows as
     opaque records."""
     A = np.ascontiguousarray(A)
-    I = A.view(np.dtype("i%d" % A.dtype.itemsize))
-    order = np.lexsort(I.T[::-1])
-    S = I[order]
+    bits = A.view(np.dtype("i%d" % A.dtype.itemsize))
+    order = np.lexsort(bits.T[::-1])
+    S = bits[order]
     lead = np.ones(len(S), dtype=bool)
     lead[1:] = (S[1:] != S[:-1]).any(axis=1)
     return np.sort(order[lead])

@@ -2544,44 +2544,42 @@ def _fuse_few(P, radius):
 def _clean_all(ctx, faces, owners, srcs, verts, vt):
     """_clean of every face (its vertex ids after fusion), in order: (faces, owners, srcs).
 
-    Many faces: the faces with distinct vertices (nearly all) are tested at once, the
-    area and perimeter summed edge by edge in the same order (add.accumulate along a row
-    is sequential; the rows padded with zeros), the others one by one."""
+    Many faces (of 3 vertices or more): the faces with distinct vertices (nearly all) are
+    tested at once, the area and perimeter summed edge by edge in the same order
+    (add.accumulate along a row is sequential; the rows padded with zeros), the others
+    one by one."""
     merge = ctx.merge
     out_f, out_o, out_s = [], [], []
-    if len(faces) < 200:
+    L = np.fromiter(map(len, faces), dtype=np.int64, count=len(faces))
+    if len(faces) < 200 or L.min() < 3:
         for f, o, s in zip(faces, owners, srcs):
             for ids, ss in _clean(f, s, vt, ctx.Nt[o], merge):
                 out_f.append(ids); out_o.append(o); out_s.append(ss)
         return out_f, out_o, out_s
-    simple = [len(set(f)) == len(f) and len(f) >= 3 for f in faces]
-    sf = [f for f, ok in zip(faces, simple) if ok]
-    keep = []
-    if sf:
-        L = np.fromiter(map(len, sf), dtype=np.int64, count=len(sf))
-        cap = int(L.max())
-        k = np.arange(cap)[None, :]
-        valid = k < L[:, None]
-        ids = _padded_ids(sf)
-        P = verts[ids]
-        Q = verts[ids[np.arange(len(sf))[:, None], np.where(k + 1 < L[:, None], k + 1, 0)]]
-        a0, a1, a2 = P[:, :, 0], P[:, :, 1], P[:, :, 2]
-        b0, b1, b2 = Q[:, :, 0], Q[:, :, 1], Q[:, :, 2]
-        e0, e1, e2 = b0 - a0, b1 - a1, b2 - a2
+    k = np.arange(int(L.max()))[None, :]
+    valid = k < L[:, None]
+    pid = _padded_ids(faces)
+    # a repeated vertex: equal neighbours in the sorted row (the padding made distinct)
+    srt = np.sort(np.where(valid, pid, -1 - k), axis=1)
+    simple = (~(srt[:, 1:] == srt[:, :-1]).any(axis=1)).tolist()
+    P = verts[pid]
+    Q = verts[pid[np.arange(len(faces))[:, None], np.where(k + 1 < L[:, None], k + 1, 0)]]
+    a0, a1, a2 = P[:, :, 0], P[:, :, 1], P[:, :, 2]
+    b0, b1, b2 = Q[:, :, 0], Q[:, :, 1], Q[:, :, 2]
+    e0, e1, e2 = b0 - a0, b1 - a1, b2 - a2
 
-        def total(t):  # the row's terms summed left to right, padding adding 0.0
-            return np.add.accumulate(np.where(valid, t, 0.0), axis=1)[:, -1]
+    def total(t):  # the row's terms summed left to right, padding adding 0.0
+        return np.add.accumulate(np.where(valid, t, 0.0), axis=1)[:, -1]
 
-        x0 = total(a1 * b2 - a2 * b1)
-        x1 = total(a2 * b0 - a0 * b2)
-        x2 = total(a0 * b1 - a1 * b0)
-        per = total(np.sqrt(e0 * e0 + e1 * e1 + e2 * e2))
-        N = ctx.N[np.asarray([o for o, ok in zip(owners, simple) if ok], dtype=np.int64)]
-        keep = (~(np.abs(0.5 * (x0 * N[:, 0] + x1 * N[:, 1] + x2 * N[:, 2])) <= merge * per)).tolist()
-    ki = iter(keep)
-    for f, o, s, ok in zip(faces, owners, srcs, simple):
+    x0 = total(a1 * b2 - a2 * b1)
+    x1 = total(a2 * b0 - a0 * b2)
+    x2 = total(a0 * b1 - a1 * b0)
+    per = total(np.sqrt(e0 * e0 + e1 * e1 + e2 * e2))
+    N = ctx.N[np.asarray(owners, dtype=np.int64)]
+    keep = (~(np.abs(0.5 * (x0 * N[:, 0] + x1 * N[:, 1] + x2 * N[:, 2])) <= merge * per)).tolist()
+    for f, o, s, ok, kp in zip(faces, owners, srcs, simple, keep):
         if ok:
-            if next(ki):
+            if kp:
                 out_f.append(f); out_o.append(o); out_s.append(s)
             continue
         for ids, ss in _clean(f, s, vt, ctx.Nt[o], merge):

@@ -2596,19 +2596,37 @@ def _rebuild(U: _Unit, pc: _Pieces, keep, whole=frozenset()):
 # ------------------------------------------------------------------------------------------
 def _assemble(ctx: _Context, units: List[_Unit], lines) -> Mesh:
     merge = ctx.merge
-    # the units' used vertices, numbered in order of first use (unit by unit, face by face)
-    parts, faces, owners, srcs = [], [], [], []
-    nv = 0
+    # the units' used vertices, numbered in order of first use (unit by unit, face by face):
+    # a dict (in order of insertion) for a unit's first few thousand uses, where numpy's
+    # unique and argsort cost more than the loop; the rows picked from all the units'
+    # vertex arrays at once
+    arrays, picks, faces, owners, srcs = [], [], [], [], []
+    nv = base = 0
     for U in units:
         if not U.faces:
             continue
-        L = np.fromiter(map(len, U.faces), dtype=np.int64, count=len(U.faces))
-        flat_ids = np.fromiter(chain.from_iterable(U.faces), dtype=np.int64, count=int(L.sum()))
+        arrays.append(U.Va)
+        n_use = sum(map(len, U.faces))
+        if n_use < 4000:
+            first_use: Dict[int, int] = {}
+            for f in U.faces:
+                for v in f:
+                    if v not in first_use:
+                        first_use[v] = nv + len(first_use)
+            picks.extend([base + v for v in first_use])
+            for f, o, s_ in zip(U.faces, U.owner, U.src):
+                faces.append([first_use[v] for v in f])
+                owners.append(o)
+                srcs.append(list(s_))
+            nv += len(first_use)
+            base += len(U.Va)
+            continue
+        flat_ids = np.fromiter(chain.from_iterable(U.faces), dtype=np.int64, count=n_use)
         uq, first, inv_u = np.unique(flat_ids, return_index=True, return_inverse=True)
         order_u = np.argsort(first, kind="stable")   # unique ids by first use
         rank_u = np.empty(len(uq), dtype=np.int64)
         rank_u[order_u] = np.arange(len(uq))
-        parts.append(U.Va[uq[order_u]])
+        picks.extend((uq[order_u] + base).tolist())
         new_ids = (rank_u[inv_u.reshape(-1)] + nv).tolist()
         b = 0
         for f, o, s_ in zip(U.faces, U.owner, U.src):
@@ -2618,24 +2636,31 @@ def _assemble(ctx: _Context, units: List[_Unit], lines) -> Mesh:
             srcs.append(list(s_))
             b = e
         nv += len(uq)
+        base += len(U.Va)
     group_names = sorted({ctx.names[k] for U in units for k in _unit_facetons(U)})
     if not faces:
         return Mesh(np.zeros((0, 3)), [], [], empty=tuple(group_names))
-    flat = np.concatenate(parts)
-    lab = clusters(flat, merge)
-    uniq, inverse = np.unique(lab, return_inverse=True)
+    flat = np.concatenate(arrays)[picks]
+    if len(flat) <= 64:  # (every pair compared, as close_pairs does for so few points)
+        uniq, inv = _fuse_few(flat.tolist(), merge)
+    else:
+        lab = clusters(flat, merge)
+        uniq, inverse = np.unique(lab, return_inverse=True)
+        inv = inverse.tolist()
     verts = flat[uniq]
-    inv = inverse.tolist()
-    out_f, out_o, out_s = [], [], []
     vt = [tuple(v) for v in verts.tolist()]
-    for f, o, s in zip(faces, owners, srcs):
-        for ids, ss in _clean([inv[i] for i in f], s, vt, ctx.Nt[o], merge):
-            out_f.append(ids); out_o.append(o); out_s.append(ss)
+    out_f, out_o, out_s = _clean_all(ctx, [[inv[i] for i in f] for f in faces], owners, srcs,
+                                     verts, vt)
     _t_junctions(ctx, verts, out_f, out_s, lines)
-    _merge_coplanar(ctx, verts, out_f, out_o, out_s)
+    _merge_coplanar(ctx, vt, out_f, out_o, out_s)
     # canonical order: by owner rank, then by smallest vertex (lexicographic)
-    low = verts[_padded_ids(out_f)].min(axis=1).tolist()  # each face's smallest corner
-    rk = ctx.rank[np.asarray(out_o, dtype=np.int64)].tolist()
+    if len(out_f) < 64:  # few faces: plain min and indexing (numpy's cost per call dominates)
+        low = [tuple(map(min, zip(*[vt[v] for v in f]))) for f in out_f]
+        rank = ctx.rank
+        rk = [int(rank[o]) for o in out_o]
+    else:
+        low = verts[_padded_ids(out_f)].min(axis=1).tolist()  # each face's smallest corner
+        rk = ctx.rank[np.asarray(out_o, dtype=np.int64)].tolist()
     order = sorted(range(len(out_f)), key=lambda i: (rk[i], tuple(low[i])))
     out_f = [out_f[i] for i in order]
     out_o = [out_o[i] for i in order]
@@ -2651,6 +2676,94 @@ def _assemble(ctx: _Context, units: List[_Unit], lines) -> Mesh:
     empty = tuple(n for n in group_names if n not in present)
     return Mesh(verts, [tuple(f) for f in out_f], names, box_faces=box,
                 edge_sources=[tuple(s) for s in out_s], empty=empty)
+
+
+def _fuse_few(P, radius):
+    """For a few points ``P`` (tuples): (uniq, inv) as np.unique(clusters(P, radius),
+    return_inverse=True) gives them (as lists), in plain Python.
+
+    The pairs within ``radius`` by the test of spatial._within, (d0^2 + d2^2) + d1^2 <= r^2
+    (einsum's order for three products), looked at only where the x's differ by at most
+    2 r (farther, d0^2 alone exceeds r^2); each cluster labelled with its smallest index."""
+    n = len(P)
+    r2 = radius * radius
+    if not r2 > 1e-280:  # (a square that could underflow: numpy's way)
+        lab = clusters(np.asarray(P, dtype=float).reshape(-1, 3), radius)
+        uniq, inverse = np.unique(lab, return_inverse=True)
+        return uniq.tolist(), inverse.tolist()
+    far = 2.0 * radius
+    root = list(range(n))
+
+    def find(i):
+        while root[i] != i:
+            i = root[i]
+        return i
+
+    by_x = sorted(range(n), key=lambda i: P[i][0])
+    for k, i in enumerate(by_x):
+        p0, p1, p2 = P[i]
+        for j in by_x[k + 1:]:
+            q0, q1, q2 = P[j]
+            if q0 - p0 > far:
+                break
+            d0, d1, d2 = p0 - q0, p1 - q1, p2 - q2
+            if d0 * d0 + d2 * d2 + d1 * d1 <= r2:
+                a, b = find(i), find(j)
+                if a != b:  # the smaller index stays the root
+                    if a < b:
+                        root[b] = a
+                    else:
+                        root[a] = b
+    lab = [find(i) for i in range(n)]
+    uniq = sorted(set(lab))
+    at = {v: k for k, v in enumerate(uniq)}
+    return uniq, [at[v] for v in lab]
+
+
+def _clean_all(ctx, faces, owners, srcs, verts, vt):
+    """_clean of every face (its vertex ids after fusion), in order: (faces, owners, srcs).
+
+    Many faces (of 3 vertices or more): the faces with distinct vertices (nearly all) are
+    tested at once, the area and perimeter summed edge by edge in the same order
+    (add.accumulate along a row is sequential; the rows padded with zeros), the others
+    one by one."""
+    merge = ctx.merge
+    out_f, out_o, out_s = [], [], []
+    L = np.fromiter(map(len, faces), dtype=np.int64, count=len(faces))
+    if len(faces) < 200 or L.min() < 3:
+        for f, o, s in zip(faces, owners, srcs):
+            for ids, ss in _clean(f, s, vt, ctx.Nt[o], merge):
+                out_f.append(ids); out_o.append(o); out_s.append(ss)
+        return out_f, out_o, out_s
+    k = np.arange(int(L.max()))[None, :]
+    valid = k < L[:, None]
+    pid = _padded_ids(faces)
+    # a repeated vertex: equal neighbours in the sorted row (the padding made distinct)
+    srt = np.sort(np.where(valid, pid, -1 - k), axis=1)
+    simple = (~(srt[:, 1:] == srt[:, :-1]).any(axis=1)).tolist()
+    P = verts[pid]
+    Q = verts[pid[np.arange(len(faces))[:, None], np.where(k + 1 < L[:, None], k + 1, 0)]]
+    a0, a1, a2 = P[:, :, 0], P[:, :, 1], P[:, :, 2]
+    b0, b1, b2 = Q[:, :, 0], Q[:, :, 1], Q[:, :, 2]
+    e0, e1, e2 = b0 - a0, b1 - a1, b2 - a2
+
+    def total(t):  # the row's terms summed left to right, padding adding 0.0
+        return np.add.accumulate(np.where(valid, t, 0.0), axis=1)[:, -1]
+
+    x0 = total(a1 * b2 - a2 * b1)
+    x1 = total(a2 * b0 - a0 * b2)
+    x2 = total(a0 * b1 - a1 * b0)
+    per = total(np.sqrt(e0 * e0 + e1 * e1 + e2 * e2))
+    N = ctx.N[np.asarray(owners, dtype=np.int64)]
+    keep = (~(np.abs(0.5 * (x0 * N[:, 0] + x1 * N[:, 1] + x2 * N[:, 2])) <= merge * per)).tolist()
+    for f, o, s, ok, kp in zip(faces, owners, srcs, simple, keep):
+        if ok:
+            if kp:
+                out_f.append(f); out_o.append(o); out_s.append(s)
+            continue
+        for ids, ss in _clean(f, s, vt, ctx.Nt[o], merge):
+            out_f.append(ids); out_o.append(o); out_s.append(ss)
+    return out_f, out_o, out_s
 
 
 def _clean(ids, srcs, vt, normal, merge):
@@ -2734,57 +2847,62 @@ def _t_junctions(ctx, verts, faces, srcs, lines):
     # (+ 0.0: a rounded -0.0 is the key 0.0, as Python compares them)
     keep = _first_rows(np.hstack([np.round(U / 1e-9), np.round((X0 - U * ux[:, None]) / tol)]) + 0.0).tolist()
     # the vertices on each line (within tol) and their positions along it, for all lines
-    # in a few batches (the same arithmetic as line by line)
-    on_lines = []
+    # in a few batches (the same arithmetic as line by line), kept in the lines' order
+    found = {}
     # batches of some 20,000 (line, vertex) pairs: arrays of a few hundred kB, which the
     # allocator reuses (batches ten times larger were mapped afresh each time, twice as
-    # slow); each line's arithmetic is the same whatever the batch
+    # slow); each line's arithmetic is the same whatever the batch. A batch's lines share
+    # the coordinate j in which their direction is smallest: the offset's j-th component
+    # alone (o_j, as below) already rules out nearly every vertex, since |o_j| > 2 tol
+    # makes D2 >= o_j^2 > tol^2 (a rounded sum of non-negative terms is at least each)
     step = max(1, 20000 // max(1, len(verts)))
-    for c in range(0, len(keep), step):
-        sel = keep[c:c + step]
-        Xs, Us = X0[sel], U[sel]
-        # W = verts - x0 and off = W - T u per line, filled one coordinate at a time (the
-        # same subtractions and products as the broadcast over the last axis of 3, which is
-        # several times slower); T and D2 from the same arrays as before
-        W = np.empty((len(sel), len(verts), 3))
-        for j in range(3):
-            np.subtract(verts[:, j], Xs[:, j, None], out=W[:, :, j])
-        T = np.matmul(W, Us[:, :, None])[:, :, 0]
-        off = np.empty_like(W)
-        for j in range(3):
-            np.subtract(W[:, :, j], T * Us[:, j, None], out=off[:, :, j])
-        D2 = np.einsum("lij,lij->li", off, off)
-        for r in range(len(sel)):
-            on = np.nonzero(D2[r] <= tol * tol)[0]
-            if len(on) >= 3:
-                on_lines.append((on, T[r]))
-    # every edge of the faces as they came, to find for each line at once the faces with an
-    # edge on it that has a vertex of the line inside; only those, and the faces changed by
-    # an earlier line, are looked at edge by edge (the others would be left as they are)
-    EL = np.fromiter(map(len, faces), dtype=np.int64, count=len(faces))
-    EA = np.fromiter(chain.from_iterable(faces), dtype=np.int64, count=int(EL.sum()))
-    nxt = np.arange(1, len(EA) + 1)
-    nxt[np.cumsum(EL) - 1] = np.cumsum(EL) - EL
-    EB = EA[nxt]
-    EF = np.repeat(np.arange(len(faces)), EL)
-    onmask = np.zeros(len(verts), dtype=bool)
-    changed = set()
-    for on, t in on_lines:
+    jmin = np.argmin(np.abs(U[keep]), axis=1).tolist()
+    screen = 2.0 * tol if tol * tol > 1e-280 else np.inf  # (a square that could underflow)
+    for jj in range(3):
+        group = [li for li, j in zip(keep, jmin) if j == jj]
+        for c in range(0, len(group), step):
+            sel = group[c:c + step]
+            Xs, Us = X0[sel], U[sel]
+            # W = verts - x0 per line, filled one coordinate at a time (the same subtractions
+            # as the broadcast over the last axis of 3, which is several times slower); T
+            W = np.empty((len(sel), len(verts), 3))
+            for j in range(3):
+                np.subtract(verts[:, j], Xs[:, j, None], out=W[:, :, j])
+            T = np.matmul(W, Us[:, :, None])[:, :, 0]
+            rows, cols = np.nonzero(np.abs(W[:, :, jj] - T * Us[:, jj, None]) <= screen)
+            # D2 = |W - T u|^2 as einsum("lij,lij->li") of the offsets sums it, (o0^2 +
+            # o2^2) + o1^2, for the pairs left
+            Wc, tv, Uc = W[rows, cols], T[rows, cols], Us[rows]
+            o0, o1, o2 = (Wc[:, j] - tv * Uc[:, j] for j in range(3))
+            ok = o0 * o0 + o2 * o2 + o1 * o1 <= tol * tol
+            rows, cols, tv = rows[ok], cols[ok], tv[ok]  # (ascending per line)
+            b = 0
+            for li, e in zip(sel, np.cumsum(np.bincount(rows, minlength=len(sel))).tolist()):
+                if e - b >= 3:
+                    found[li] = (cols[b:e], tv[b:e])
+                b = e
+    on_lines = [found[li] for li in keep if li in found]
+    if not on_lines:
+        return
+    # every edge of the faces as they came, to find for all lines at once the faces with an
+    # edge on a line that has a vertex of the line inside; only those, and the faces changed
+    # by an earlier line, are looked at edge by edge (the others would be left as they are)
+    cand_of = _edge_line_faces(faces, on_lines, len(verts), tol)
+    changed_at: Dict[int, set] = {}  # vertex -> the faces changed so far that hold it
+    for li, (on, t_on) in enumerate(on_lines):
         onl = on.tolist()
+        cand = cand_of.get(li, set())
+        for v in onl:
+            cf = changed_at.get(v)
+            if cf:
+                cand |= cf
+        if not cand:
+            continue
         onset = set(onl)
-        tl = t[on].tolist()
+        tl = t_on.tolist()
         tv = dict(zip(onl, tl))
         along = sorted(zip(tl, onl))  # (position, vertex) in order along the line
         ts = [x for x, _ in along]
-        onmask[on] = True
-        e = np.flatnonzero(onmask[EA] & onmask[EB])
-        onmask[on] = False
-        ta, tb = t[EA[e]], t[EB[e]]
-        tsa = np.asarray(ts)
-        inner = np.searchsorted(tsa, np.maximum(ta, tb) - tol, "left") > \
-            np.searchsorted(tsa, np.minimum(ta, tb) + tol, "right")
-        cand = set(EF[e[inner]].tolist())
-        cand.update(fi for fi in changed if not onset.isdisjoint(faces[fi]))
         for fi in sorted(cand):
             f = faces[fi]
             m = len(f)
@@ -2824,46 +2942,111 @@ def _t_junctions(ctx, verts, faces, srcs, lines):
                         new_f.append(v); new_s.append(sf[k])
             faces[fi] = new_f
             srcs[fi] = new_s
-            changed.add(fi)
+            for v in new_f:  # (a face only gains vertices: once held, held for good)
+                changed_at.setdefault(v, set()).add(fi)
+
+
+def _edge_line_faces(faces, on_lines, nv, tol):
+    """For each line (index into ``on_lines``: (its vertices, their positions)), the faces
+    with an edge whose two ends are on the line and which holds a vertex of the line
+    strictly inside (positions within ``tol`` of the ends excluded): {line: faces}.
+
+    All lines at once (a few numpy calls in all, instead of some ten per line): each
+    edge is joined to the lines through its first end, kept where its other end is on the
+    line too, and compared with every position on the line (in rows padded with NaN,
+    which compares false)."""
+    EL = np.fromiter(map(len, faces), dtype=np.int64, count=len(faces))
+    EA = np.fromiter(chain.from_iterable(faces), dtype=np.int64, count=int(EL.sum()))
+    nxt = np.arange(1, len(EA) + 1)
+    nxt[np.cumsum(EL) - 1] = np.cumsum(EL) - EL
+    EB = EA[nxt]
+    EF = np.repeat(np.arange(len(faces)), EL)
+    n_on = [len(on) for on, _ in on_lines]
+    LID = np.repeat(np.arange(len(on_lines)), n_on)  # the lines' vertices, line by line
+    VID = np.concatenate([on for on, _ in on_lines])
+    TT = np.concatenate([t for _, t in on_lines])
+    key = LID * nv + VID  # ascending: each line's vertices are ascending
+    by_v = np.argsort(VID, kind="stable")
+    vcount = np.bincount(VID, minlength=nv)
+    vstart = np.cumsum(vcount) - vcount
+    # (edge, line through its first end) pairs, kept where the other end is on the line
+    e = np.flatnonzero((vcount[EA] > 0) & (vcount[EB] > 0))
+    c = vcount[EA[e]]
+    pe = np.repeat(e, c)
+    ma = by_v[np.arange(len(pe)) - np.repeat(np.cumsum(c) - c, c) + np.repeat(vstart[EA[e]], c)]
+    L = LID[ma]
+    kb = L * nv + EB[pe]
+    if len(on_lines) * nv <= 4000000:  # (line, vertex) -> its row, looked up in a table
+        at = np.full(len(on_lines) * nv, -1, dtype=np.int64)
+        at[key] = np.arange(len(key))
+        mb = at[kb]
+        hit = mb >= 0
+    else:
+        mb = np.minimum(np.searchsorted(key, kb), len(key) - 1)
+        hit = key[mb] == kb
+    pe, L, ta, tb = pe[hit], L[hit], TT[ma[hit]], TT[mb[hit]]
+    # a position x on the line with min(ta, tb) + tol < x < max(ta, tb) - tol (as the
+    # searchsorted counts of positions below both bounds differ); pairs in chunks of
+    # about a million comparisons
+    width = max(n_on)
+    TP = np.full((len(on_lines), width), np.nan)
+    TP[LID, np.arange(len(LID)) - np.repeat(np.cumsum(n_on) - n_on, n_on)] = TT
+    lo, hi = np.minimum(ta, tb) + tol, np.maximum(ta, tb) - tol
+    step = max(1, 1000000 // width)
+    inner = np.concatenate([((TP[L[i:i + step]] > lo[i:i + step, None]) &
+                             (TP[L[i:i + step]] < hi[i:i + step, None])).any(axis=1)
+                            for i in range(0, len(pe), step)] or [np.zeros(0, dtype=bool)])
+    cand_of: Dict[int, set] = {}
+    for li, fi in zip(L[inner].tolist(), EF[pe[inner]].tolist()):
+        cand_of.setdefault(li, set()).add(fi)
+    return cand_of
 
 
 def _first_rows(A: np.ndarray) -> np.ndarray:
-    """Indices of the first of each set of rows of ``A`` equal bit for bit, ascending."""
+    """Indices of the first of each set of rows of ``A`` equal bit for bit, ascending.
+
+    The rows' bits as integers, sorted column by column (lexsort is stable: equal rows
+    keep their order, the first leads), which is cheaper than np.unique of the rows as
+    opaque records."""
     A = np.ascontiguousarray(A)
-    _, first = np.unique(A.view(np.dtype((np.void, A.dtype.itemsize * A.shape[1]))).ravel(),
-                         return_index=True)
-    first.sort()
-    return first
+    bits = A.view(np.dtype("i%d" % A.dtype.itemsize))
+    order = np.lexsort(bits.T[::-1])
+    S = bits[order]
+    lead = np.ones(len(S), dtype=bool)
+    lead[1:] = (S[1:] != S[:-1]).any(axis=1)
+    return np.sort(order[lead])
 
 
-def _merge_coplanar(ctx, verts, faces, owners, srcs):
+def _merge_coplanar(ctx, vt, faces, owners, srcs):
     """Merge two faces of one faceton sharing an edge used by no other face, while the
-    union stays convex (G9). Faces are removed in place (lists shrink)."""
-    vt = [tuple(v) for v in verts.tolist()]
-    nrm = {o: tuple(ctx.N[o].tolist()) for o in set(owners)}
+    union stays convex (G9). Faces are removed in place (lists shrink). ``vt``: the
+    vertices as tuples."""
+    nrm = ctx.Nt  # the owners' normals as tuples
     failed = set()  # pairs of faces (as they were) whose union is not convex: not retried
-    wound: Dict[tuple, tuple] = {}  # faces wound counter-clockwise (_union), each once
+    # each face wound counter-clockwise (_wound) when first tried, kept until it changes
+    wound: List[Optional[tuple]] = [None] * len(faces)
     while True:
-        edge_users: Dict[tuple, List[int]] = defaultdict(list)
-        for fi, f in enumerate(faces):
-            for a, b in zip(f, f[1:] + f[:1]):
-                edge_users[(a, b) if a < b else (b, a)].append(fi)
         merged = False
         dead = set()
-        for key, users in edge_users.items():
-            if len(users) != 2:
-                continue
-            p, q = users
-            if p == q or p in dead or q in dead or owners[p] != owners[q]:
+        for p, q in _merge_pairs(faces, owners, len(vt)):
+            if p in dead or q in dead:
                 continue
             fk = (tuple(faces[p]), tuple(faces[q]), owners[p])
             if fk in failed:
                 continue
-            res = _union(vt, faces[p], srcs[p], faces[q], srcs[q], nrm[owners[p]], ctx.merge, wound)
+            n = nrm[owners[p]]
+            wa = wound[p]
+            if wa is None:
+                wa = wound[p] = _wound(vt, faces[p], srcs[p], n)
+            wb = wound[q]
+            if wb is None:
+                wb = wound[q] = _wound(vt, faces[q], srcs[q], n)
+            res = _union(vt, wa, wb, n, ctx.merge)
             if res is None:
                 failed.add(fk)
                 continue
             faces[p], srcs[p] = res
+            wound[p] = None
             dead.add(q)
             merged = True
         if not merged:
@@ -2872,39 +3055,67 @@ def _merge_coplanar(ctx, verts, faces, owners, srcs):
         faces[:] = [faces[i] for i in keep]
         owners[:] = [owners[i] for i in keep]
         srcs[:] = [srcs[i] for i in keep]
+        wound = [wound[i] for i in keep]
 
 
-def _union(verts, fa, sa, fb, sb, n, tol, wound=None):
+def _merge_pairs(faces, owners, nv):
+    """The pairs (p, q), p < q, of faces of one faceton sharing an edge used by no other
+    face, in the order of the edges' first use (face by face, edge by edge)."""
+    ne = sum(map(len, faces))
+    if ne < 400:
+        # few edges: a dict of the edges' users (numpy's fixed cost per call would dominate)
+        edge_users: Dict[tuple, List[int]] = defaultdict(list)
+        for fi, f in enumerate(faces):
+            for a, b in zip(f, f[1:] + f[:1]):
+                edge_users[(a, b) if a < b else (b, a)].append(fi)
+        return [(p, q) for p, q in (u for u in edge_users.values() if len(u) == 2)
+                if p != q and owners[p] == owners[q]]
+    # the same pairs by sorting the edges' keys: each key's users are its first two uses
+    # in edge order (stable sort), the pairs ordered by the key's first use
+    EL = np.fromiter(map(len, faces), dtype=np.int64, count=len(faces))
+    EA = np.fromiter(chain.from_iterable(faces), dtype=np.int64, count=ne)
+    nxt = np.arange(1, ne + 1)
+    nxt[np.cumsum(EL) - 1] = np.cumsum(EL) - EL
+    EB = EA[nxt]
+    key = np.minimum(EA, EB) * nv + np.maximum(EA, EB)
+    order = np.argsort(key, kind="stable")
+    ks = key[order]
+    new = np.ones(ne, dtype=bool)  # where each key's run of uses starts, in sorted order
+    new[1:] = ks[1:] != ks[:-1]
+    starts = np.flatnonzero(new)
+    two = starts[np.diff(np.append(starts, ne)) == 2]  # the keys used exactly twice
+    EF = np.repeat(np.arange(len(faces)), EL)
+    P, Q = EF[order[two]], EF[order[two + 1]]
+    ow = np.asarray(owners)
+    ok = np.flatnonzero((P != Q) & (ow[P] == ow[Q]))
+    ok = ok[np.argsort(order[two[ok]], kind="stable")]
+    return list(zip(P[ok].tolist(), Q[ok].tolist()))
+
+
+def _wound(verts, f, s, n):
+    """Face ``f`` (edge sources ``s``) wound counter-clockwise about ``n``: the sum of
+    cross(P[k], P[k + 1]) and its dot with n, as _cross and _dot compute them."""
+    n0, n1, n2 = n
+    P = [verts[i] for i in f]
+    x0 = x1 = x2 = 0.0
+    for (a0, a1, a2), (b0, b1, b2) in zip(P, P[1:] + P[:1]):
+        x0 += a1 * b2 - a2 * b1
+        x1 += a2 * b0 - a0 * b2
+        x2 += a0 * b1 - a1 * b0
+    if x0 * n0 + x1 * n1 + x2 * n2 < 0:
+        return f[::-1], s[::-1][1:] + s[::-1][:1]
+    return list(f), list(s)
+
+
+def _union(verts, a, b, n, tol):
     """Union of two convex faces that share one chain of edges, if it is convex; else None.
 
-    Both faces are first wound counter-clockwise about ``n``; the union's boundary is a's
-    path from the chain's first vertex round to its last, then b's path back. ``wound``: a
-    dict keeping the faces as wound, for a caller that tries a face with several others."""
+    ``a``, ``b``: the faces and their edge sources, wound counter-clockwise about ``n``
+    (_wound); the union's boundary is a's path from the chain's first vertex round to its
+    last, then b's path back."""
     n0, n1, n2 = n
-
-    def ccw(f, s):
-        if wound is None:
-            return _wound(f, s)
-        key = (tuple(f), tuple(s), n)
-        w = wound.get(key)
-        if w is None:
-            w = wound[key] = _wound(f, s)
-        return w
-
-    def _wound(f, s):
-        # the sum of cross(P[k], P[k + 1]) and its dot with n, as _cross and _dot compute them
-        P = [verts[i] for i in f]
-        x0 = x1 = x2 = 0.0
-        for (a0, a1, a2), (b0, b1, b2) in zip(P, P[1:] + P[:1]):
-            x0 += a1 * b2 - a2 * b1
-            x1 += a2 * b0 - a0 * b2
-            x2 += a0 * b1 - a1 * b0
-        if x0 * n0 + x1 * n1 + x2 * n2 < 0:
-            return f[::-1], s[::-1][1:] + s[::-1][:1]
-        return list(f), list(s)
-
-    fa, sa = ccw(fa, sa)
-    fb, sb = ccw(fb, sb)
+    fa, sa = a
+    fb, sb = b
     ma, mb = len(fa), len(fb)
     a_edges = set(zip(fa, fa[1:] + fa[:1]))
     sh = [(q, p) in a_edges for p, q in zip(fb, fb[1:] + fb[:1])]  # b's edge i shared (reversed)
@@ -2919,12 +3130,24 @@ def _union(verts, fa, sa, fb, sb, n, tol, wound=None):
     pos_a = {v: i for i, v in enumerate(fa)}
     if first not in pos_a or last not in pos_a:
         return None
+    if len(pos_a) == ma and first != last:
+        # the union is most often refused at the corners at the ends of the chain: tested
+        # first, from their neighbours on a and b (as the union's boundary has them, when
+        # a's vertices are distinct; the test of every corner below repeats them)
+        i0, il = pos_a[first], pos_a[last]
+        for p, q, r in ((fb[s0 - 1], first, fa[(i0 + 1) % ma]), (fa[il - 1], last, fb[(e + 2) % mb])):
+            (p0, p1, p2), (q0, q1, q2), (r0, r1, r2) = verts[p], verts[q], verts[r]
+            a0, a1, a2 = q0 - p0, q1 - p1, q2 - p2
+            b0, b1, b2 = r0 - q0, r1 - q1, r2 - q2
+            la = math.sqrt(a0 * a0 + a1 * a1 + a2 * a2)
+            lb = math.sqrt(b0 * b0 + b1 * b1 + b2 * b2)
+            if (a1 * b2 - a2 * b1) * n0 + (a2 * b0 - a0 * b2) * n1 + (a0 * b1 - a1 * b0) * n2 < -tol * (la + lb):
+                return None
     out, out_s = [], []
     i = pos_a[first]
     while fa[i] != last:
         out.append(fa[i]); out_s.append(sa[i])
         i = (i + 1) % ma
-    at_last = len(out)  # where b's path starts: at ``last``
     j = (e + 1) % mb
     while j != s0:
         out.append(fb[j]); out_s.append(sb[j])
@@ -2932,17 +3155,6 @@ def _union(verts, fa, sa, fb, sb, n, tol, wound=None):
     if len(out) < 3 or len(set(out)) != len(out):
         return None
     P = [verts[i] for i in out]
-    # the other corners are corners of a or b: the union is most often refused at the ends
-    # of the chain (``first`` at 0, ``last`` where b's path starts), tried first
-    m = len(P)
-    for c in (0, at_last):
-        (p0, p1, p2), (q0, q1, q2), (r0, r1, r2) = P[c - 1], P[c], P[(c + 1) % m]
-        a0, a1, a2 = q0 - p0, q1 - p1, q2 - p2
-        b0, b1, b2 = r0 - q0, r1 - q1, r2 - q2
-        la = math.sqrt(a0 * a0 + a1 * a1 + a2 * a2)
-        lb = math.sqrt(b0 * b0 + b1 * b1 + b2 * b2)
-        if (a1 * b2 - a2 * b1) * n0 + (a2 * b0 - a0 * b2) * n1 + (a0 * b1 - a1 * b0) * n2 < -tol * (la + lb):
-            return None
     # every corner turns left within tol (_sub, _norm, _cross and _dot inlined, same order)
     E = [(q0 - p0, q1 - p1, q2 - p2) for (p0, p1, p2), (q0, q1, q2) in zip(P, P[1:] + P[:1])]
     L = [math.sqrt(e0 * e0 + e1 * e1 + e2 * e2) for e0, e1, e2 in E]
@@ -2963,55 +3175,164 @@ def _union(verts, fa, sa, fb, sb, n, tol, wound=None):
 
 def _orient(verts, faces, srcs):
     """Consistent winding across manifold edges; closed components outwards."""
-    from collections import deque
-    edge_faces: Dict[tuple, list] = defaultdict(list)
-    for fi, f in enumerate(faces):
-        for a, b in zip(f, f[1:] + f[:1]):
-            if a < b:
-                edge_faces[(a, b)].append((fi, True))
-            else:
-                edge_faces[(b, a)].append((fi, False))
+    other, same, start = _face_neighbours(faces, len(verts))
     flip = [None] * len(faces)
+    closed_comps = []
     for seed in range(len(faces)):
         if flip[seed] is not None:
             continue
         flip[seed] = False
-        comp = [seed]
-        queue = deque([seed])
+        comp = [seed]  # (also the queue: faces are taken in the order they join)
         closed = True
-        while queue:
-            fi = queue.popleft()
-            f = faces[fi]
+        k = 0
+        while k < len(comp):
+            fi = comp[k]
+            k += 1
             ffi = flip[fi]
-            for a, b in zip(f, f[1:] + f[:1]):
-                users = edge_faces[(a, b) if a < b else (b, a)]
-                if len(users) != 2 or users[0][0] == users[1][0]:
+            for e in range(start[fi], start[fi + 1]):
+                g = other[e]
+                if g < 0:
                     closed = False
-                    continue
-                g, gdir = users[1] if users[0][0] == fi else users[0]
-                want = not ((a < b) ^ ffi)
-                if flip[g] is None:
-                    flip[g] = gdir ^ want
+                elif flip[g] is None:
+                    # g's winding opposite fi's along the edge: flipped unless fi's is
+                    flip[g] = ffi ^ same[e]
                     comp.append(g)
-                    queue.append(g)
         if closed:
-            # every face's fan of triangles, crossed in one go (np.cross works row by row)
-            fs = [faces[fi][::-1] if flip[fi] else faces[fi] for fi in comp]
-            i0 = np.array([f[0] for f in fs for _ in range(len(f) - 2)], dtype=np.int64)
-            i1 = np.array([v for f in fs for v in f[1:-1]], dtype=np.int64)
-            i2 = np.array([v for f in fs for v in f[2:]], dtype=np.int64)
-            cr = np.cross(verts[i1] - verts[i0], verts[i2] - verts[i0])
-            vol = 0.0
-            s = 0
-            for f in fs:
-                e = s + len(f) - 2
-                vol += float((cr[s:e] @ verts[f[0]]).sum())
-                s = e
-            if vol < 0:
-                for fi in comp:
-                    flip[fi] = not flip[fi]
+            closed_comps.append(comp)
+    for comp, inward in zip(closed_comps, _shells_inward(verts, faces, flip, closed_comps)):
+        if inward:
+            for fi in comp:
+                flip[fi] = not flip[fi]
     for fi, fl in enumerate(flip):
         if fl:
             faces[fi] = faces[fi][::-1]
             s = srcs[fi]
             srcs[fi] = s[::-1][1:] + s[::-1][:1]
+
+
+def _face_neighbours(faces, nv):
+    """For every edge of every face (face by face, edge by edge; face fi's edges at
+    ``start[fi]:start[fi + 1]``): the other face using it if exactly two faces do (else
+    -1, also for an edge used twice by one face), and whether that face runs along it
+    the same way: (other, same, start) as lists."""
+    ne = sum(map(len, faces))
+    start = [0]
+    for f in faces:
+        start.append(start[-1] + len(f))
+    if ne < 400:
+        # few edges: a dict of the edges' users (numpy's fixed cost per call would dominate)
+        edge_faces: Dict[tuple, list] = defaultdict(list)
+        for fi, f in enumerate(faces):
+            for a, b in zip(f, f[1:] + f[:1]):
+                if a < b:
+                    edge_faces[(a, b)].append((fi, True))
+                else:
+                    edge_faces[(b, a)].append((fi, False))
+        other, same = [], []
+        for fi, f in enumerate(faces):
+            for a, b in zip(f, f[1:] + f[:1]):
+                users = edge_faces[(a, b) if a < b else (b, a)]
+                if len(users) != 2 or users[0][0] == users[1][0]:
+                    other.append(-1); same.append(False)
+                    continue
+                g, gdir = users[1] if users[0][0] == fi else users[0]
+                other.append(g); same.append(gdir == (a < b))
+        return other, same, start
+    # the same by sorting the edges' keys (stable): an edge used twice pairs its two uses
+    EL = np.fromiter(map(len, faces), dtype=np.int64, count=len(faces))
+    EA = np.fromiter(chain.from_iterable(faces), dtype=np.int64, count=ne)
+    nxt = np.arange(1, ne + 1)
+    nxt[np.cumsum(EL) - 1] = np.cumsum(EL) - EL
+    EB = EA[nxt]
+    EF = np.repeat(np.arange(len(faces)), EL)
+    key = np.minimum(EA, EB) * nv + np.maximum(EA, EB)
+    order = np.argsort(key, kind="stable")
+    ks = key[order]
+    new = np.ones(ne, dtype=bool)
+    new[1:] = ks[1:] != ks[:-1]
+    starts = np.flatnonzero(new)
+    two = starts[np.diff(np.append(starts, ne)) == 2]
+    u, w = order[two], order[two + 1]  # the two uses of each edge used twice
+    good = EF[u] != EF[w]
+    u, w = u[good], w[good]
+    other = np.full(ne, -1, dtype=np.int64)
+    other[u] = EF[w]
+    other[w] = EF[u]
+    fwd = EA < EB
+    same = np.zeros(ne, dtype=bool)
+    same[u] = same[w] = fwd[u] == fwd[w]
+    return other.tolist(), same.tolist(), start
+
+
+def _shells_inward(verts, faces, flip, comps):
+    """For each closed component (faces, each wound as ``flip`` says), whether its volume
+    is negative, the volume summed as ``_fan_volume`` sums it.
+
+    Only the sign matters: it is read from an estimate (any summation order) wherever the
+    estimate is farther from zero than the rounding errors of both sums could make up (the
+    classic bound: (N + 8) u per triangle's sum of absolute products, doubled with room to
+    spare); ``_fan_volume`` decides the others (a flat or tiny component)."""
+    if not comps:
+        return []
+    fs = [[faces[fi][::-1] if flip[fi] else faces[fi] for fi in comp] for comp in comps]
+    ntri = [sum(max(len(f) - 2, 0) for f in c) for c in fs]
+    u = 2.0 ** -53
+    if sum(ntri) < 64:
+        # few triangles: plain floats (numpy's fixed cost per call would dominate)
+        vt = verts.tolist()
+        est = []
+        for c, nt in zip(fs, ntri):
+            vol = mag = 0.0
+            for f in c:
+                p0, p1, p2 = vt[f[0]]
+                for i, j in zip(f[1:-1], f[2:]):
+                    q0, q1, q2 = vt[i]
+                    r0, r1, r2 = vt[j]
+                    d0, d1, d2 = q0 - p0, q1 - p1, q2 - p2
+                    e0, e1, e2 = r0 - p0, r1 - p1, r2 - p2
+                    vol += (d1 * e2 - d2 * e1) * p0 + (d2 * e0 - d0 * e2) * p1 + (d0 * e1 - d1 * e0) * p2
+                    mag += (abs(d1 * e2) + abs(d2 * e1)) * abs(p0) + (abs(d2 * e0) + abs(d0 * e2)) * abs(p1) \
+                        + (abs(d0 * e1) + abs(d1 * e0)) * abs(p2)
+            est.append((vol, mag))
+    else:
+        # every face's fan of triangles (f[0], f[j + 1], f[j + 2]), from the faces end to end
+        flat = [f for c in fs for f in c]
+        L = np.fromiter(map(len, flat), dtype=np.int64, count=len(flat))
+        FA = np.fromiter(chain.from_iterable(flat), dtype=np.int64, count=int(L.sum()))
+        nt = np.maximum(L - 2, 0)
+        base = np.repeat(np.cumsum(L) - L, nt)
+        j = np.arange(int(nt.sum())) - np.repeat(np.cumsum(nt) - nt, nt)
+        i0, i1, i2 = FA[base], FA[base + 1 + j], FA[base + 2 + j]
+        ci = np.repeat(np.arange(len(comps)), ntri)
+        P = verts[i0]
+        D, E = verts[i1] - P, verts[i2] - P
+        vol = np.bincount(ci, weights=(np.cross(D, E) * P).sum(axis=1), minlength=len(comps))
+        aD, aE = np.abs(D), np.abs(E)
+        mag = np.bincount(ci, weights=(aD[:, 1] * aE[:, 2] + aD[:, 2] * aE[:, 1]) * np.abs(P[:, 0])
+                          + (aD[:, 2] * aE[:, 0] + aD[:, 0] * aE[:, 2]) * np.abs(P[:, 1])
+                          + (aD[:, 0] * aE[:, 1] + aD[:, 1] * aE[:, 0]) * np.abs(P[:, 2]),
+                          minlength=len(comps))
+        est = zip(vol.tolist(), mag.tolist())
+    out = []
+    for c, nt, (vol, mag) in zip(fs, ntri, est):
+        if abs(vol) > 4.0 * (nt + 8) * u * mag + 1e-300:
+            out.append(vol < 0)
+        else:
+            out.append(_fan_volume(verts, c) < 0)
+    return out
+
+
+def _fan_volume(verts, fs):
+    """The volume (times 6) of the closed faces ``fs``: every face's fan of triangles,
+    crossed in one go (np.cross works row by row), summed face by face."""
+    i0 = np.array([f[0] for f in fs for _ in range(len(f) - 2)], dtype=np.int64)
+    i1 = np.array([v for f in fs for v in f[1:-1]], dtype=np.int64)
+    i2 = np.array([v for f in fs for v in f[2:]], dtype=np.int64)
+    cr = np.cross(verts[i1] - verts[i0], verts[i2] - verts[i0])
+    vol = 0.0
+    s = 0
+    for f in fs:
+        e = s + len(f) - 2
+        vol += float((cr[s:e] @ verts[f[0]]).sum())
+        s = e
+    return vol

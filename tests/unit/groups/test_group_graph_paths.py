@@ -13,40 +13,14 @@ import sys
 
 import numpy as np
 
-from FacetonWorkbench.bounding import Faceton, Group, bound
+from FacetonWorkbench.bounding import Group, bound
 from FacetonWorkbench.bounding import groups as G
-from FacetonWorkbench.bounding.presets import make_preset
-from FacetonWorkbench.bounding.transform import Pose, rotation_axis_angle
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)))))
 sys.path.insert(0, os.path.join(ROOT, "bench"))
 
 import bench_groups  # noqa: E402
-
-AXES = [(1, 0, 0), (-1, 0, 0), (0, 1, 0), (0, -1, 0), (0, 0, 1), (0, 0, -1)]
-
-
-def _tree(r, prefix="g", depth=1):
-    kids = []
-    for k in range(r.randint(1, 4)):
-        p = tuple(500.0 * r.randint(-6, 6) for _ in range(2)) + (500.0 * r.randint(0, 6),)
-        n = r.choice(AXES) if r.random() < 0.5 else tuple(r.uniform(-1, 1) for _ in range(3))
-        if sum(c * c for c in n) < 1e-3:
-            n = (0.0, 0.0, 1.0)
-        kids.append(Faceton(f"{prefix}f{k}", p, n))
-    if depth < 4:
-        for i in range(r.randint(0, 2)):
-            kids.append(_tree(r, f"{prefix}{i}.", depth + 1))
-    if r.randint(0, 3) == 0:
-        kind = r.choice(["dual", "triple_beam", "triple_corner", "quad_pillar", "cylinder"])
-        pos = tuple(500.0 * r.randint(-4, 4) for _ in range(2)) + (500.0 * r.randint(0, 4),)
-        params = {"scale": 300.0 * r.randint(1, 6)}
-        if kind == "cylinder":
-            params["segments"] = r.randint(3, 9)
-        kids.append(make_preset(kind, f"{prefix}p", Pose(pos, rotation_axis_angle((0, 0, 1), 15 * r.randint(0, 23))),
-                                **params))
-    return Group(prefix.rstrip(".") or "g", tuple(kids), r.choice([f.name for f in kids if isinstance(f, Faceton)]))
-
+from test_group_passive import _tree  # noqa: E402  (random trees with presets, depth <= 4)
 
 def _built(ctx, pc, how):
     gr = object.__new__(G._Graph)

@@ -463,12 +463,10 @@ def _plain_batch(ctx: _Context, sets: List[List[Faceton]]) -> List[Mesh]:
         o += len(x)
     ii = np.concatenate(ii)
     jj = np.concatenate(jj)
-    if len(ii):
-        diff = setup.P[ii] - setup.P[jj]
-        dist = np.sqrt(np.einsum("ij,ij->i", diff, diff))
-        dq = np.rint(dist / setup.quantum).astype(np.int64)
-        order = K._order(setup, ii, jj, dq)
-        state.run(ii[order], jj[order], dist[order], defaultdict(int))
+    diff = setup.P[ii] - setup.P[jj]
+    dist = np.sqrt(np.einsum("ij,ij->i", diff, diff))
+    state.run_bands(ii, jj, dist, np.rint(dist / setup.quantum).astype(np.int64),
+                    defaultdict(int))
     subs, sps, sls = [], [], []
     for x, o in zip(sets, starts):
         n = len(x)

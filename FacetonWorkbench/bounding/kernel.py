@@ -44,7 +44,9 @@ fails for good, and the result is the same as processing every pair in order.
   the region's twelve edges), not by clipping: see :func:`initial_arrays`.
 * Small scenes (up to ``ALL_PAIRS_MAX`` facetons) run every pair through those reach
   tests in plain Python (:class:`ListState`): below a few hundred pairs numpy's per-call
-  overhead costs more than the arithmetic it would vectorise.
+  overhead costs more than the arithmetic it would vectorise. The pairs are sorted and
+  looped over in distance bands; before each band after the first, the pairs beyond reach
+  of the polygons as they stand are dropped in one vectorised test.
 * Larger scenes generate pairs lazily in distance bands (each twice as long as the one
   before), only for facetons whose polygon still reaches that far (no all-pairs array:
   10,000 facetons fit in about 200 MiB). The grid search for a band looks no farther than
@@ -617,7 +619,41 @@ class ListState(State):
         stats["candidates"] += cand
         stats["cuts"] += cuts
 
+    def run_bands(self, ii, jj, dist, dq, stats):
+        """:meth:`run` on pairs in any order (``dq``: their distances in quanta), band by
+        band of distance, each band twice as long as the one before. Before a band is
+        ordered, the pairs that the first reach test rejects with the radii as they stand
+        are dropped: radii only shrink (up to rounding, covered by a ``merge`` of slack), so
+        the loop would reject them too. The far pairs of a scene whose polygons have closed
+        in (the rooms of a house) are then neither sorted nor looped over."""
+        s = self.s
+        if len(ii) <= ONE_BAND:
+            o = _order(s, ii, jj, dq)
+            self.run(ii[o], jj[o], dist[o], stats)
+            return
+        lim = 2.0 * s.merge
+        pts_diag = float(np.linalg.norm(s.P.max(axis=0) - s.P.min(axis=0)))
+        hi_q = max(1, int(math.ceil(pts_diag / max(1.0, s.n ** (1.0 / 3.0)) / s.quantum)))
+        while True:
+            band = dq <= hi_q
+            o = np.nonzero(band)[0]
+            o = o[_order(s, ii[o], jj[o], dq[o])]
+            self.run(ii[o], jj[o], dist[o], stats)
+            if len(o) == len(ii):
+                return
+            far = ~band
+            ii, jj, dist, dq = ii[far], jj[far], dist[far], dq[far]
+            r = np.array(self.r)
+            ri, rj = r[ii], r[jj]
+            keep = (dist <= ri + rj + lim) & (ri > 0) & (rj > 0)
+            stats["screened"] += len(ii) - int(np.count_nonzero(keep))
+            ii, jj, dist, dq = ii[keep], jj[keep], dist[keep], dq[keep]
+            if not len(ii):
+                return
+            hi_q *= 2
 
+
+ONE_BAND = 128  # up to this many pairs, ListState.run_bands takes them in one band
 PARALLEL = 1e-12  # |n_a x n_b| below this: the planes are parallel
 STALE_CLIPS = 8  # a long polygon's reach radius is measured again after this many clips
 
@@ -791,11 +827,17 @@ def _ready(a, b, n):
     return (first[a] == pos) & (first[b] == pos)
 
 
-def _all_pairs(setup: Setup):
+def _pairs(setup: Setup):
+    """Every pair (ii, jj), ii < jj, with its distance and the distance in quanta."""
     ii, jj = triu_pairs(setup.n)
     diff = setup.P[ii] - setup.P[jj]
     dist = np.sqrt(np.einsum("ij,ij->i", diff, diff))
-    dq = np.rint(dist / setup.quantum).astype(np.int64)
+    return ii, jj, dist, np.rint(dist / setup.quantum).astype(np.int64)
+
+
+def _all_pairs(setup: Setup):
+    """Every pair in processing order, with its distance."""
+    ii, jj, dist, dq = _pairs(setup)
     o = _order(setup, ii, jj, dq)
     return ii[o], jj[o], dist[o]
 
@@ -869,7 +911,7 @@ def bound_setup(setup: Setup, stats: dict | None = None) -> Mesh:
     st = {"screened": 0, "candidates": 0, "cuts": 0, "bands": 0, "rounds": 0}
     if setup.n <= ALL_PAIRS_MAX:
         state = ListState(setup, *initial_polygons(setup))
-        state.run(*_all_pairs(setup), st)
+        state.run_bands(*_pairs(setup), st)
     else:
         state = State(setup, arrays=initial_arrays(setup))
         _banded(state, st)

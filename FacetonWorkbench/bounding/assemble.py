@@ -46,23 +46,17 @@ def assemble_arrays(setup, V, cnt, L) -> Mesh:
 
 
 class _Sets:
-    """Several disjoint sets of facetons seen as one scene for :func:`_assemble`: names,
-    planes and ranks concatenated, each set's rank offset so that sets stay in order."""
+    """Several disjoint sets of facetons seen as one scene for :func:`_assemble`: set k is
+    the next ``sizes[k]`` facetons of the scene's names and planes; ``rank`` orders the
+    facetons set by set, and by the given geometric rank within a set."""
 
-    def __init__(self, setups):
-        self.setups = list(setups)
-        sizes = [s.n for s in self.setups]
-        self.offsets = np.cumsum([0] + sizes[:-1]).astype(np.int64)
+    def __init__(self, names, N, D, rank, sizes, merge):
+        self.nsets = len(sizes)
+        self.offsets = np.cumsum([0] + list(sizes[:-1])).astype(np.int64)
         self.n = int(sum(sizes))
-        self.names = [nm for s in self.setups for nm in s.names]
-        self.N = np.concatenate([s.N for s in self.setups]).reshape(-1, 3)
-        self.D = np.concatenate([s.D for s in self.setups])
-        self.rank = np.concatenate([s.rank + o for s, o in zip(self.setups, self.offsets)])
-        self.set_of = np.repeat(np.arange(len(sizes)), sizes)
-        merges = {s.merge for s in self.setups}
-        if len(merges) != 1:
-            raise ValueError("assemble_many: the sets must share one region and tolerance")
-        self.merge = merges.pop()
+        self.names, self.N, self.D, self.merge = names, N, D, merge
+        self.set_of = np.repeat(np.arange(self.nsets), sizes)
+        self.rank = self.set_of * self.n + rank
 
 
 def assemble_many(setups, polys, labels) -> list:
@@ -76,11 +70,29 @@ def assemble_many(setups, polys, labels) -> list:
     """
     if not setups:
         return []
-    sets = _Sets(setups)
+    merges = {s.merge for s in setups}
+    if len(merges) != 1:
+        raise ValueError("assemble_many: the sets must share one region and tolerance")
+    sizes = [s.n for s in setups]
+    sets = _Sets([nm for s in setups for nm in s.names],
+                 np.concatenate([s.N for s in setups]).reshape(-1, 3),
+                 np.concatenate([s.D for s in setups]),
+                 np.concatenate([s.rank for s in setups]), sizes, merges.pop())
     allp = [p for ps in polys for p in ps]
     alll = [[lab + o if lab >= 0 else lab for lab in labs]
             for ls, o in zip(labels, sets.offsets.tolist()) for labs in ls]
     return _assemble(sets, *_padded(sets.n, allp, alll), sets=sets)
+
+
+def assemble_sets(setup, sizes, polys, labels) -> list:
+    """:func:`assemble_many` for sets of consecutive facetons of one Setup (set k: the next
+    ``sizes[k]`` facetons), with the polygons and labels of the whole Setup (labels are
+    its faceton indices, as the kernel's loop leaves them): mesh k is exactly
+    ``assemble`` of set k alone (``setup.subset``, its labels made its own indices)."""
+    if not len(sizes):
+        return []
+    sets = _Sets(setup.names, setup.N, setup.D, setup.rank, sizes, setup.merge)
+    return _assemble(sets, *_padded(setup.n, polys, labels), sets=sets)
 
 
 def _padded(n, polys, labels):
@@ -99,7 +111,7 @@ def _padded(n, polys, labels):
 def _assemble(setup, V, cnt, L, sets: _Sets | None = None) -> list:
     """The steps of the module docstring; returns one Mesh, or one per set of ``sets``."""
     n, width = cnt.shape[0], V.shape[1]
-    nsets = 1 if sets is None else len(sets.setups)
+    nsets = 1 if sets is None else sets.nsets
     set_of = np.zeros(n, dtype=np.int64) if sets is None else sets.set_of
     idx = np.arange(width)[None, :]
     valid = idx < cnt[:, None]
@@ -172,7 +184,7 @@ def _split(setup, sets, set_of, verts, vert_set, faces, flabels, owners_idx, emp
         parts = [(0, len(faces), 0, len(verts), 0, empty)]
     else:
         face_set = set_of[np.asarray(owners_idx, dtype=np.int64)]
-        nsets = len(sets.setups)
+        nsets = sets.nsets
         fstart = np.searchsorted(face_set, np.arange(nsets + 1))
         vstart = np.searchsorted(vert_set, np.arange(nsets + 1))
         empties = [[] for _ in range(nsets)]

@@ -173,11 +173,7 @@ from typing import Dict, List, Optional, Sequence
 import numpy as np
 
 from . import kernel as K
-from .assemble import assemble
-try:
-    from .assemble import assemble_many
-except ImportError:  # an older kernel: one assembly per leaf
-    assemble_many = None
+from .assemble import assemble_sets
 from .faceton import Faceton
 from .mesh import Mesh
 from .spatial import clusters, triu_pairs
@@ -439,43 +435,41 @@ def _plain_in_region(ctx: _Context, facetons: List[Faceton]) -> Mesh:
 def _plain_batch(ctx: _Context, sets: List[List[Faceton]]) -> List[Mesh]:
     """:func:`_plain_in_region` for many disjoint sets at once (the leaves of a tree).
 
-    One Setup, one set of initial polygons and one pair loop for all sets, with pairs only
-    inside each set; then one assembly per set. The sets do not interact, and the pairs of
-    each set are processed in its own order (distance, then geometric rank: the global
-    rank orders a set's facetons as its own rank does), so every mesh is the one
-    :func:`_plain_in_region` gives. Uses the kernel's list-based loop when it has one,
-    otherwise bounds the sets one by one; the meshes are assembled by the kernel's
-    ``assemble_many`` (one vectorised pass, each mesh exactly its own ``assemble``)."""
+    One Setup (the tree's rows of all the sets' facetons), one set of initial polygons and
+    one pair loop for all sets, with pairs only inside each set; then one assembly for all
+    sets. The sets do not interact, and the pairs of each set are processed in its own
+    order (distance, then geometric rank: the global rank orders a set's facetons as its
+    own rank does), so every mesh is the one :func:`_plain_in_region` gives. Uses the
+    kernel's list-based loop when it has one, otherwise bounds the sets one by one; the
+    meshes are assembled by the kernel's ``assemble_sets`` (one vectorised pass, each mesh
+    exactly its own ``assemble``)."""
     if len(sets) < 2 or not hasattr(K, "ListState") or sum(len(x) for x in sets) > 4000 \
             or max(len(x) for x in sets) > K.ALL_PAIRS_MAX:
         return [_plain_in_region(ctx, x) for x in sets]
-    allf = [f for x in sets for f in x]
-    setup = ctx.leaf_setup(allf)
-    polys, labels = K.initial_polygons(setup)
-    state = K.ListState(setup, polys, labels)
-    ii, jj, starts = [], [], []
+    index = ctx.index
+    setup = ctx.setup.take([index[f.name] for x in sets for f in x])  # = ctx.leaf_setup
+    state = K.ListState(setup, *K.initial_polygons(setup))
+    # every pair inside each set, for all the sets of one size at once (a tree's leaves
+    # are mostly a few sizes; the loop sorts the pairs, so their order here is free)
+    sizes = [len(x) for x in sets]
+    starts = defaultdict(list)
     o = 0
-    for x in sets:
-        a, b = triu_pairs(len(x))  # (kept per size: a tree's leaves are mostly a few sizes)
-        ii.append(a + o)
-        jj.append(b + o)
-        starts.append(o)
-        o += len(x)
+    for n in sizes:
+        starts[n].append(o)
+        o += n
+    ii, jj = [], []
+    for n, offs in starts.items():
+        a, b = triu_pairs(n)
+        offs = np.array(offs, dtype=np.int64)[:, None]
+        ii.append((offs + a).ravel())
+        jj.append((offs + b).ravel())
     ii = np.concatenate(ii)
     jj = np.concatenate(jj)
     diff = setup.P[ii] - setup.P[jj]
     dist = np.sqrt(np.einsum("ij,ij->i", diff, diff))
     state.run_bands(ii, jj, dist, np.rint(dist / setup.quantum).astype(np.int64),
                     defaultdict(int))
-    subs, sps, sls = [], [], []
-    for x, o in zip(sets, starts):
-        n = len(x)
-        subs.append(setup.subset(o, o + n))  # = ctx.leaf_setup(x), from the rows of all
-        sps.append(state.polys[o:o + n])
-        sls.append([[l - o if l >= 0 else l for l in labs] for labs in state.labels[o:o + n]])
-    if assemble_many is not None:  # the kernel's one pass for all sets, each exactly assemble
-        return assemble_many(subs, sps, sls)
-    return [assemble(sub, sp, sl) for sub, sp, sl in zip(subs, sps, sls)]
+    return assemble_sets(setup, sizes, state.polys, state.labels)
 
 
 # ------------------------------------------------------------------------------------------

@@ -119,19 +119,25 @@ class Setup:
         self.rank = self._geometric_rank()
 
     def subset(self, lo: int, hi: int) -> "Setup":
-        """The Setup of facetons ``lo`` to ``hi - 1`` of this one, in this one's region: what
-        ``Setup(facetons[lo:hi], ground, None, region=self)`` gives, from this one's rows.
-        Its geometric rank is the order of this one's rank among them: the same keys, and
-        names are unique, so the subset's own sort orders them alike."""
+        """The Setup of facetons ``lo`` to ``hi - 1`` of this one (see :meth:`take`)."""
+        return self.take(list(range(lo, hi)))
+
+    def take(self, rows: Sequence[int]) -> "Setup":
+        """The Setup of facetons ``rows`` of this one, in this one's region: what
+        ``Setup([facetons[i] for i in rows], ground, None, region=self)`` gives, from this
+        one's rows. Its geometric rank is the order of this one's rank among them: the same
+        keys, and names are unique, so the subset's own sort orders them alike."""
         s = Setup.__new__(Setup)
-        s.facetons, s.names = self.facetons[lo:hi], self.names[lo:hi]
-        s.n = hi - lo
-        s.P, s.N, s.D = self.P[lo:hi], self.N[lo:hi], self.D[lo:hi]
+        s.facetons = [self.facetons[i] for i in rows]
+        s.names = [self.names[i] for i in rows]
+        s.n = len(rows)
+        idx = np.asarray(rows, dtype=np.int64)
+        s.P, s.N, s.D = self.P[idx], self.N[idx], self.D[idx]
         s.ground = self.ground
         s.box_lo, s.box_hi = self.box_lo.copy(), self.box_hi.copy()
         s.scale, s.eps, s.merge, s.quantum = self.scale, self.eps, self.merge, self.quantum
         s.rank = np.empty(s.n, dtype=np.int64)
-        s.rank[np.argsort(self.rank[lo:hi], kind="stable")] = np.arange(s.n)
+        s.rank[np.argsort(self.rank[idx], kind="stable")] = np.arange(s.n)
         return s
 
     def _geometric_rank(self) -> np.ndarray:

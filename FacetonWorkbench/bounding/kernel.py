@@ -602,6 +602,49 @@ class ListState(State):
         self._stale[i] = 0
         self.r[i] = P.radius(poly, self.pts[i]) if poly else 0.0
 
+    def _pair(self, i, j, side_i, side_j) -> bool:
+        """:meth:`State.process` for a pair that passed :meth:`run`'s reach tests (so both
+        polygons are there), on the lists: the same steps and arithmetic in fewer calls,
+        with the sides of the points (``side_i``: p_i's signed distance to plane j) that
+        those tests computed."""
+        ni, nj = self.nrm[i], self.nrm[j]
+        ux = ni[1] * nj[2] - ni[2] * nj[1]
+        uy = ni[2] * nj[0] - ni[0] * nj[2]
+        uz = ni[0] * nj[1] - ni[1] * nj[0]
+        ln = math.sqrt(ux * ux + uy * uy + uz * uz)
+        if ln < PARALLEL:
+            return self._coplanar(i, j)
+        ux, uy, uz = ux / ln, uy / ln, uz / ln
+        eps = self.s.eps
+        pi, pj = self._polys[i], self._polys[j]
+        nx, ny, nz = nj
+        d = self.off[j]
+        si = [x * nx + y * ny + z * nz - d for x, y, z in pi]  # = polygon.signed
+        ci = P.chord(pi, si, ux, uy, uz, eps)
+        if ci is None:
+            return False
+        nx, ny, nz = ni
+        d = self.off[i]
+        sj = [x * nx + y * ny + z * nz - d for x, y, z in pj]
+        cj = P.chord(pj, sj, ux, uy, uz, eps)
+        if cj is None or min(ci[1], cj[1]) - max(ci[0], cj[0]) <= self.s.merge:
+            return False
+        a = self._clip(i, pi, si, side_i, j)
+        b = self._clip(j, pj, sj, side_j, i)
+        return a or b
+
+    def _clip(self, i, poly, s_i, side, j) -> bool:
+        """:meth:`State._cut` with the side of p_i given."""
+        eps = self.s.eps
+        if abs(side) <= eps:
+            return False
+        if side < 0:
+            s_i = [-x for x in s_i]
+        if min(s_i) >= -eps:
+            return False  # already on its side
+        self._store(i, *P.clip(poly, self._labels[i], s_i, j, eps, self.s.merge))
+        return True
+
     def run(self, ii, jj, dist, stats):
         """Every pair in order, with the reach tests of :func:`_screen` done in Python."""
         r, pts, nrm, off = self.r, self.pts, self.nrm, self.off
@@ -614,13 +657,15 @@ class ListState(State):
             if d > ri + rj + merge or not ri or not rj:
                 continue
             p, n = pts[i], nrm[j]
-            if abs(p[0] * n[0] + p[1] * n[1] + p[2] * n[2] - off[j]) > ri + merge:
+            side_i = p[0] * n[0] + p[1] * n[1] + p[2] * n[2] - off[j]
+            if abs(side_i) > ri + merge:
                 continue
             p, n = pts[j], nrm[i]
-            if abs(p[0] * n[0] + p[1] * n[1] + p[2] * n[2] - off[i]) > rj + merge:
+            side_j = p[0] * n[0] + p[1] * n[1] + p[2] * n[2] - off[i]
+            if abs(side_j) > rj + merge:
                 continue
             cand += 1
-            cuts += self.process(i, j)
+            cuts += self._pair(i, j, side_i, side_j)
         stats["screened"] += screened
         stats["candidates"] += cand
         stats["cuts"] += cuts

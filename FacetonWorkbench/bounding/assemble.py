@@ -20,7 +20,7 @@ Steps
 
 from __future__ import annotations
 
-from itertools import chain
+from itertools import accumulate, chain
 
 import numpy as np
 
@@ -96,15 +96,23 @@ def assemble_sets(setup, sizes, polys, labels) -> list:
 
 
 def _padded(n, polys, labels):
-    width = max([len(p) for p in polys] + [3])
+    """Polygon lists as padded arrays (V, cnt, L); a polygon under three vertices is empty.
+    All rows are scattered at once (a row at a time costs a numpy call each)."""
+    sizes = [len(p) for p in polys]
+    width = max(sizes + [3])
     V = np.zeros((n, width, 3))
     L = np.zeros((n, width), dtype=np.int64)
-    cnt = np.zeros(n, dtype=np.int64)
-    for i, (p, l) in enumerate(zip(polys, labels)):
-        if len(p) >= 3:
-            V[i, :len(p)] = p
-            L[i, :len(p)] = l
-            cnt[i] = len(p)
+    cnt = np.array(sizes, dtype=np.int64).reshape(n)
+    if min(sizes, default=3) < 3:
+        cnt[cnt < 3] = 0
+        keep = [i for i in range(n) if sizes[i] >= 3]
+        polys, labels = [polys[i] for i in keep], [labels[i] for i in keep]
+    total = int(cnt.sum())
+    if total:
+        rows = np.repeat(np.arange(n), cnt)
+        cols = np.arange(total) - np.repeat(np.cumsum(cnt) - cnt, cnt)
+        V[rows, cols] = list(chain.from_iterable(polys))
+        L[rows, cols] = list(chain.from_iterable(labels))
     return V, cnt, L
 
 
@@ -142,12 +150,13 @@ def _assemble(setup, V, cnt, L, sets: _Sets | None = None) -> list:
     collapsed = ((ids == nid) & vmask).any(axis=1)
     ids_l = ids.tolist()
     labs_l = L[rows].tolist()
+    rc_l, collapsed_l = rc.tolist(), collapsed.tolist()
     faces, flabels, owners_idx = [], [], []
     for k, i in enumerate(rows.tolist()):
-        m = int(rc[k])
+        m = rc_l[k]
         f = ids_l[k][:m]
         labs = labs_l[k][:m]
-        if not collapsed[k] and len(set(f)) == m:
+        if not collapsed_l[k] and len(set(f)) == m:
             faces.append(f)  # untouched by fusion: width checked above
             flabels.append(labs)
             owners_idx.append(i)
@@ -192,15 +201,19 @@ def _split(setup, sets, set_of, verts, vert_set, faces, flabels, owners_idx, emp
             empties[set_of[i]].append(i)
         parts = [(int(fstart[k]), int(fstart[k + 1]), int(vstart[k]), int(vstart[k + 1]),
                   int(sets.offsets[k]), empties[k]) for k in range(nsets)]
+    # every edge's source in one pass, then cut per face
+    flat = list(map(table.__getitem__, chain.from_iterable(flabels)))
+    ends = list(accumulate(map(len, flabels)))
+    sources = [tuple(flat[a:b]) for a, b in zip([0] + ends, ends)]
     out = []
     for f0, f1, v0, v1, o, emp in parts:
         fl = flabels[f0:f1]
         box = tuple(fi for fi, labs in enumerate(fl) if P.BOX in labs)
-        sources = [tuple(map(table.__getitem__, labs)) for labs in fl]
+        # (Mesh makes the faces tuples)
         fs = faces[f0:f1] if v0 == 0 else [[v - v0 for v in f] for f in faces[f0:f1]]
-        out.append(Mesh(verts[v0:v1], [tuple(f) for f in fs],
-                        [names[i] for i in owners_idx[f0:f1]], box_faces=box,
-                        edge_sources=sources, empty=tuple(sorted(names[i] for i in emp))))
+        out.append(Mesh(verts[v0:v1], fs, [names[i] for i in owners_idx[f0:f1]], box_faces=box,
+                        edge_sources=sources[f0:f1],
+                        empty=tuple(sorted(names[i] for i in emp))))
     return out
 
 
@@ -230,7 +243,7 @@ def _t_candidates(setup, verts, faces, flabels, owners_idx):
     """(face, vertex) pairs where the vertex, taken from a face that bounds this face or
     that this face bounds, lies on this face's plane but is not one of its corners."""
     nf = len(faces)
-    sizes = np.fromiter((len(f) for f in faces), dtype=np.int64, count=nf)
+    sizes = np.array(list(map(len, faces)), dtype=np.int64)
     starts = np.cumsum(sizes) - sizes
     fv_face = np.repeat(np.arange(nf), sizes)
     fv_vert = np.fromiter(chain.from_iterable(faces), dtype=np.int64, count=int(sizes.sum()))
@@ -241,7 +254,7 @@ def _t_candidates(setup, verts, faces, flabels, owners_idx):
     ok = (other >= 0) & (other != fv_face)
     a = np.concatenate([fv_face[ok], other[ok]])
     b = np.concatenate([other[ok], fv_face[ok]])
-    pair = np.unique(a * nf + b)
+    pair = _unique(a * nf + b)
     a, b = pair // nf, pair % nf
     # every vertex of face b is a candidate for face a
     cnt = sizes[b]
@@ -251,10 +264,18 @@ def _t_candidates(setup, verts, faces, flabels, owners_idx):
     o = np.asarray(owners_idx, dtype=np.int64)[cf]
     on = np.abs(np.einsum("ij,ij->i", verts[cv], setup.N[o]) - setup.D[o]) <= setup.merge
     cf, cv = cf[on], cv[on]
-    key = np.unique(cf * len(verts) + cv)
-    own = fv_face * len(verts) + fv_vert
-    key = key[~np.isin(key, own)]
+    key = _unique(cf * len(verts) + cv)
+    # not one of the face's own corners (np.isin, by a binary search in the sorted corners)
+    own = np.sort(fv_face * len(verts) + fv_vert)
+    at = np.minimum(np.searchsorted(own, key), len(own) - 1)
+    key = key[own[at] != key]
     return key // len(verts), key % len(verts)
+
+
+def _unique(x):
+    """``np.unique(x)`` for an int array, in fewer steps."""
+    x = np.sort(x)
+    return x[np.r_[True, x[1:] != x[:-1]]] if len(x) else x
 
 
 def _insert_t_vertices(setup, verts, faces, flabels, owners_idx):

@@ -124,7 +124,7 @@ def _assemble(setup, V, cnt, L, sets: _Sets | None = None) -> list:
     idx = np.arange(width)[None, :]
     valid = idx < cnt[:, None]
     nxt = np.where(idx + 1 < cnt[:, None], idx + 1, 0)
-    Vn = np.take_along_axis(V, nxt[:, :, None], axis=1)
+    Vn = V[np.arange(n)[:, None], nxt]
     area = 0.5 * np.abs(np.einsum("kc,kc->k", np.where(valid[:, :, None], np.cross(V, Vn), 0.0)
                                   .sum(axis=1), setup.N))
     perimeter = np.where(valid, np.linalg.norm(Vn - V, axis=2), 0.0).sum(axis=1)
@@ -146,7 +146,7 @@ def _assemble(setup, V, cnt, L, sets: _Sets | None = None) -> list:
     ids = np.full((len(rows), width), -1, dtype=np.int64)
     ids[vmask] = inverse
     rc = cnt[rows]
-    nid = np.take_along_axis(ids, nxt[rows], axis=1)
+    nid = ids[np.arange(len(rows))[:, None], nxt[rows]]
     collapsed = ((ids == nid) & vmask).any(axis=1)
     ids_l = ids.tolist()
     labs_l = L[rows].tolist()

@@ -167,10 +167,16 @@ def validate(facetons) -> List[Faceton]:
 def _basis(normals: np.ndarray):
     """Orthonormal (e1, e2) per normal with e1 x e2 = n."""
     helper = np.where(np.abs(normals[:, [0]]) < 0.9, [[1.0, 0.0, 0.0]], [[0.0, 1.0, 0.0]])
-    e1 = np.cross(normals, helper)
+    e1 = _cross(normals, helper)
     e1 /= np.linalg.norm(e1, axis=1, keepdims=True)
-    e2 = np.cross(normals, e1)
-    return e1, e2
+    return e1, _cross(normals, e1)
+
+
+def _cross(a, b):
+    """``np.cross`` of (n, 3) arrays: the same products and differences, fewer calls."""
+    a0, a1, a2 = a.T
+    b0, b1, b2 = b.T
+    return np.stack([a1 * b2 - a2 * b1, a2 * b0 - a0 * b2, a0 * b1 - a1 * b0], axis=1)
 
 
 def _clip_all(V, cnt, lab, n, d, new_label, eps, s=None):
@@ -269,7 +275,7 @@ def initial_arrays(setup: Setup):
     num = (setup.D[:, None] - N @ c0.T) * sign
     slack = setup.eps * np.abs(na)                              # eps of length along the edge
     hit = (along > 0) & (num >= -slack) & (num <= along + slack)
-    t = np.clip(np.where(hit, num, 0.0) / np.where(hit, along, 1.0), 0.0, 1.0)
+    t = np.minimum(np.maximum(np.where(hit, num, 0.0) / np.where(hit, along, 1.0), 0.0), 1.0)
     pts = np.repeat(c0[None, :, :], n, axis=0)
     rows = np.arange(n)[:, None]
     pts[rows, np.arange(12)[None, :], axis[None, :]] += t * length[None, :]
@@ -283,20 +289,17 @@ def initial_arrays(setup: Setup):
     order = np.argsort(ang, axis=1, kind="stable")
     width = max(int(cnt.max()), 3)
     order = order[:, :width]
-    V = np.take_along_axis(pts, order[:, :, None], axis=1)
+    V = pts[rows, order]
     # faces each corner lies on: its edge's two, and an end face when it is at a corner
-    near = np.abs(V[:, :, :, None] - faces[None, None, None, :].reshape(1, 1, 1, 6))
-    fmask = 1 << np.arange(6)
-    on = np.zeros(V.shape[:2], dtype=np.int64)
-    for f, c in enumerate((0, 0, 1, 1, 2, 2)):
-        on |= np.where(near[:, :, c, f] <= setup.merge, fmask[f], 0)
-    on |= emask[order]
+    # (face f lies across coordinate f // 2; distinct bits, so their sum is their union)
+    near = np.abs(V[:, :, [0, 0, 1, 1, 2, 2]] - faces) <= setup.merge
+    on = (near * (1 << np.arange(6))).sum(axis=2) | emask[order]
     lab = _face_labels(on, cnt, setup)
     # fuse corners closer than the merge tolerance, per row (rare: planes through corners)
     idx = np.arange(width)[None, :]
     valid = idx < cnt[:, None]
     nxt = np.where(idx + 1 < cnt[:, None], idx + 1, 0)
-    gap = np.linalg.norm(np.take_along_axis(V, nxt[:, :, None], axis=1) - V, axis=2)
+    gap = np.linalg.norm(V[rows, nxt] - V, axis=2)
     for i in np.nonzero(((gap <= setup.merge) & valid).any(axis=1))[0].tolist():
         m = int(cnt[i])
         keep = [0]          # the first corner of each run of fused corners
@@ -327,7 +330,7 @@ def _face_labels(on, cnt, setup: Setup):
     width = on.shape[1]
     idx = np.arange(width)[None, :]
     nxt = np.where(idx + 1 < cnt[:, None], idx + 1, 0)
-    common = on & np.take_along_axis(on, nxt, axis=1)
+    common = on & on[np.arange(len(on))[:, None], nxt]
     lowest = common & -common                                   # lowest set bit
     ground_face = setup.ground >= setup.box_lo[2]
     return np.where((lowest == 32) & ground_face, P.GROUND, P.BOX).astype(np.int64)
@@ -336,9 +339,9 @@ def _face_labels(on, cnt, setup: Setup):
 def initial_polygons(setup: Setup):
     """:func:`initial_arrays` as Python polygon lists (vertex tuples, edge labels)."""
     V, cnt, lab = initial_arrays(setup)
-    Vl, Ll = V.tolist(), lab.tolist()
-    polys = [[tuple(v) for v in Vl[i][:int(cnt[i])]] for i in range(setup.n)]
-    labels = [Ll[i][:int(cnt[i])] for i in range(setup.n)]
+    Vl, Ll, cl = V.tolist(), lab.tolist(), cnt.tolist()
+    polys = [list(map(tuple, Vl[i][:cl[i]])) for i in range(setup.n)]
+    labels = [Ll[i][:cl[i]] for i in range(setup.n)]
     return polys, labels
 
 
@@ -571,8 +574,9 @@ class ListState(State):
         self.pts = [tuple(p) for p in setup.P.tolist()]
         self.nrm = [tuple(v) for v in setup.N.tolist()]
         self.off = setup.D.tolist()
-        self._polys = [list(p) for p in polys]
-        self._labels = [list(l) for l in labels]
+        # (the loop replaces a polygon's lists, never changes them: no need to copy them)
+        self._polys = list(polys)
+        self._labels = list(labels)
         self.cnt = [len(p) for p in self._polys]
         self.r = [P.radius(p, self.pts[i]) if p else 0.0 for i, p in enumerate(self._polys)]
         self._stale = [0] * setup.n  # clips since the radius of a long polygon was measured

@@ -141,7 +141,12 @@ def _assemble(setup, V, cnt, L, sets: _Sets | None = None) -> list:
     flat = V[rows][vmask]
     flat_set = np.repeat(set_of[rows], cnt[rows])
     lab = clusters(flat, setup.merge, None if nsets == 1 else flat_set)
-    uniq, inverse = np.unique(lab, return_inverse=True)
+    # a cluster is labelled with its smallest member, which is labelled with itself: the
+    # members labelled with themselves in order, and each point's position among them, are
+    # np.unique(lab, return_inverse=True) (without its sort)
+    roots = lab == np.arange(len(lab))
+    uniq = np.flatnonzero(roots)
+    inverse = (np.cumsum(roots) - 1)[lab]
     verts = flat[uniq]
     ids = np.full((len(rows), width), -1, dtype=np.int64)
     ids[vmask] = inverse

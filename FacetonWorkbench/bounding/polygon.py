@@ -114,10 +114,11 @@ def _clip_loop(poly, labels, s, new_label, eps, merge):
 
 def _fuse_new(out, lab, new, merge):
     """(out, lab), through :func:`dedupe` when a vertex ``out[k]``, k in ``new`` (modulo
-    the length), and its successor, neighbours the clip made, are closer than ``merge``."""
+    the length), and its successor, neighbours the clip made, are closer than ``merge``.
+    (``new`` repeats entries, one per dropped vertex: each is tested once.)"""
     n = len(out)
     m2 = merge * merge
-    for k in new:
+    for k in set(new):
         a = out[k % n]
         b = out[(k + 1) % n]
         dx = a[0] - b[0]

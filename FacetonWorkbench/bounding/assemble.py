@@ -125,7 +125,7 @@ def _assemble(setup, V, cnt, L, sets: _Sets | None = None) -> list:
     valid = idx < cnt[:, None]
     nxt = np.where(idx + 1 < cnt[:, None], idx + 1, 0)
     Vn = V[np.arange(n)[:, None], nxt]
-    area = 0.5 * np.abs(np.einsum("kc,kc->k", np.where(valid[:, :, None], np.cross(V, Vn), 0.0)
+    area = 0.5 * np.abs(np.einsum("kc,kc->k", np.where(valid[:, :, None], cross(V, Vn), 0.0)
                                   .sum(axis=1), setup.N))
     perimeter = np.where(valid, np.linalg.norm(Vn - V, axis=2), 0.0).sum(axis=1)
     good = (cnt >= 3) & (area > setup.merge * perimeter)
@@ -184,6 +184,14 @@ def _assemble(setup, V, cnt, L, sets: _Sets | None = None) -> list:
     # 4. orientation
     _orient(verts, faces, flabels)
     return _split(setup, sets, set_of, verts, flat_set[uniq], faces, flabels, owners_idx, empty)
+
+
+def cross(a, b):
+    """``np.cross`` of arrays of 3-vectors (last axis): the same products and differences,
+    in fewer numpy calls."""
+    a0, a1, a2 = a[..., 0], a[..., 1], a[..., 2]
+    b0, b1, b2 = b[..., 0], b[..., 1], b[..., 2]
+    return np.stack([a1 * b2 - a2 * b1, a2 * b0 - a0 * b2, a0 * b1 - a1 * b0], axis=-1)
 
 
 def _split(setup, sets, set_of, verts, vert_set, faces, flabels, owners_idx, empty) -> list:

@@ -70,7 +70,7 @@ from typing import List, Sequence
 import numpy as np
 
 from . import polygon as P
-from .assemble import assemble, assemble_arrays
+from .assemble import assemble, assemble_arrays, cross
 from .faceton import Faceton
 from .mesh import Mesh
 from .spatial import neighbours, pairs_within, triu_pairs
@@ -167,16 +167,9 @@ def validate(facetons) -> List[Faceton]:
 def _basis(normals: np.ndarray):
     """Orthonormal (e1, e2) per normal with e1 x e2 = n."""
     helper = np.where(np.abs(normals[:, [0]]) < 0.9, [[1.0, 0.0, 0.0]], [[0.0, 1.0, 0.0]])
-    e1 = _cross(normals, helper)
+    e1 = cross(normals, helper)
     e1 /= np.linalg.norm(e1, axis=1, keepdims=True)
-    return e1, _cross(normals, e1)
-
-
-def _cross(a, b):
-    """``np.cross`` of (n, 3) arrays: the same products and differences, fewer calls."""
-    a0, a1, a2 = a.T
-    b0, b1, b2 = b.T
-    return np.stack([a1 * b2 - a2 * b1, a2 * b0 - a0 * b2, a0 * b1 - a1 * b0], axis=1)
+    return e1, cross(normals, e1)
 
 
 def _clip_all(V, cnt, lab, n, d, new_label, eps, s=None):
@@ -621,15 +614,20 @@ class ListState(State):
         ux, uy, uz = ux / ln, uy / ln, uz / ln
         eps = self.s.eps
         pi, pj = self._polys[i], self._polys[j]
+        # the signed vertex distances (polygon.signed), negated up front where the point
+        # lies on the negative side (as State._cut does before clipping): the chord is the
+        # same bits either way (its tests are symmetric, sa / (sa - sb) is unchanged)
         nx, ny, nz = nj
         d = self.off[j]
-        si = [x * nx + y * ny + z * nz - d for x, y, z in pi]  # = polygon.signed
+        si = [-(x * nx + y * ny + z * nz - d) for x, y, z in pi] if side_i < 0 else \
+            [x * nx + y * ny + z * nz - d for x, y, z in pi]
         ci = P.chord(pi, si, ux, uy, uz, eps)
         if ci is None:
             return False
         nx, ny, nz = ni
         d = self.off[i]
-        sj = [x * nx + y * ny + z * nz - d for x, y, z in pj]
+        sj = [-(x * nx + y * ny + z * nz - d) for x, y, z in pj] if side_j < 0 else \
+            [x * nx + y * ny + z * nz - d for x, y, z in pj]
         cj = P.chord(pj, sj, ux, uy, uz, eps)
         if cj is None or min(ci[1], cj[1]) - max(ci[0], cj[0]) <= self.s.merge:
             return False
@@ -638,14 +636,10 @@ class ListState(State):
         return a or b
 
     def _clip(self, i, poly, s_i, side, j) -> bool:
-        """:meth:`State._cut` with the side of p_i given."""
+        """:meth:`State._cut` with the side of p_i given and ``s_i`` already signed by it."""
         eps = self.s.eps
-        if abs(side) <= eps:
-            return False
-        if side < 0:
-            s_i = [-x for x in s_i]
-        if min(s_i) >= -eps:
-            return False  # already on its side
+        if abs(side) <= eps or min(s_i) >= -eps:
+            return False  # no side, or already on its side
         self._store(i, *P.clip(poly, self._labels[i], s_i, j, eps, self.s.merge))
         return True
 

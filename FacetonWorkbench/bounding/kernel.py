@@ -815,8 +815,13 @@ def _canonical(setup: Setup, ii, jj):
 
 
 def _order(setup: Setup, ii, jj, dq):
+    """The processing order of pairs: by distance in quanta, then by the facetons' ranks."""
     ri, rj = setup.rank[ii], setup.rank[jj]
     gmin, gmax = np.minimum(ri, rj), np.maximum(ri, rj)
+    n = max(setup.n, 1)
+    if len(dq) > 64 and int(dq.max()) < (1 << 62) // (n * n):
+        # (dq, gmin, gmax) as one int64 key in the same order: one sort, not three passes
+        return np.argsort((dq * n + gmin) * n + gmax, kind="stable")
     return np.lexsort((gmax, gmin, dq))
 
 

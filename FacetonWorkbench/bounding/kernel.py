@@ -467,20 +467,21 @@ class State:
             return False  # coincident points: duplicates do not interact
         wx, wy, wz = wx / ln, wy / ln, wz / ln
         mid = 0.5 * ((pi[0] + pj[0]) * wx + (pi[1] + pj[1]) * wy + (pi[2] + pj[2]) * wz)
-        polys = {i: self.poly(i), j: self.poly(j)}
-        sides = {a: P.signed(polys[a][0], wx, wy, wz, mid, sign)
-                 for a, sign in ((i, -1.0), (j, 1.0))}
+        poly_i, labs_i = self.poly(i)
+        poly_j, labs_j = self.poly(j)
+        side_i = P.signed(poly_i, wx, wy, wz, mid, -1.0)
+        side_j = P.signed(poly_j, wx, wy, wz, mid, 1.0)
         # neither polygon crosses the bisector: they cannot overlap, nothing to split
-        if min(sides[i]) >= -s.eps and min(sides[j]) >= -s.eps:
+        if min(side_i) >= -s.eps and min(side_j) >= -s.eps:
             return False
-        other = polys[j][0] if dot > 0 else polys[j][0][::-1]
-        if P.overlap_area(polys[i][0], other, ni, s.eps, s.merge) <= s.merge ** 2:
+        other = poly_j if dot > 0 else poly_j[::-1]
+        if P.overlap_area(poly_i, other, ni, s.eps, s.merge) <= s.merge ** 2:
             return False  # the polygons must share positive area
         changed = False
-        for a, partner in ((i, j), (j, i)):
-            poly, labs = polys[a]
-            if min(sides[a]) < -s.eps:
-                self._store(a, *P.clip(poly, labs, sides[a], partner, s.eps, s.merge))
+        for a, partner, poly, labs, side in ((i, j, poly_i, labs_i, side_i),
+                                             (j, i, poly_j, labs_j, side_j)):
+            if min(side) < -s.eps:
+                self._store(a, *P.clip(poly, labs, side, partner, s.eps, s.merge))
                 changed = True
         return changed
 
@@ -564,8 +565,8 @@ class ListState(State):
 
     def __init__(self, setup: Setup, polys, labels):
         self.s = setup
-        self.pts = [tuple(p) for p in setup.P.tolist()]
-        self.nrm = [tuple(v) for v in setup.N.tolist()]
+        self.pts = list(map(tuple, setup.P.tolist()))
+        self.nrm = list(map(tuple, setup.N.tolist()))
         self.off = setup.D.tolist()
         # (the loop replaces a polygon's lists, never changes them: no need to copy them)
         self._polys = list(polys)

@@ -648,10 +648,9 @@ class ListState(State):
         """Every pair in order, with the reach tests of :func:`_screen` done in Python."""
         r, pts, nrm, off = self.r, self.pts, self.nrm, self.off
         merge = self.s.merge
-        screened = cuts = cand = 0
+        cuts = cand = 0
         ii, jj = _canonical(self.s, ii, jj)
         for i, j, d in zip(ii.tolist(), jj.tolist(), dist.tolist()):
-            screened += 1
             ri, rj = r[i], r[j]
             if d > ri + rj + merge or not ri or not rj:
                 continue
@@ -665,7 +664,7 @@ class ListState(State):
                 continue
             cand += 1
             cuts += self._pair(i, j, side_i, side_j)
-        stats["screened"] += screened
+        stats["screened"] += len(ii)
         stats["candidates"] += cand
         stats["cuts"] += cuts
 

@@ -111,8 +111,10 @@ def _padded(n, polys, labels):
     if total:
         rows = np.repeat(np.arange(n), cnt)
         cols = np.arange(total) - np.repeat(np.cumsum(cnt) - cnt, cnt)
-        V[rows, cols] = list(chain.from_iterable(polys))
-        L[rows, cols] = list(chain.from_iterable(labels))
+        # (the floats one by one: fromiter is quicker than converting a list of tuples)
+        V[rows, cols] = np.fromiter(chain.from_iterable(chain.from_iterable(polys)), dtype=float,
+                                    count=3 * total).reshape(total, 3)
+        L[rows, cols] = np.fromiter(chain.from_iterable(labels), dtype=np.int64, count=total)
     return V, cnt, L
 
 

@@ -65,6 +65,7 @@ fails for good, and the result is the same as processing every pair in order.
 from __future__ import annotations
 
 import math
+from itertools import chain
 from typing import List, Sequence
 
 import numpy as np
@@ -92,8 +93,11 @@ class Setup:
         n = len(self.facetons)
         self.n = n
         self.names = [f.name for f in self.facetons]
-        self.P = np.array([f.point for f in self.facetons], dtype=float).reshape(n, 3)
-        self.N = np.array([f.normal for f in self.facetons], dtype=float).reshape(n, 3)
+        # (the floats one by one: fromiter is quicker than converting a list of tuples)
+        self.P = np.fromiter(chain.from_iterable(f.point for f in self.facetons), dtype=float,
+                             count=3 * n).reshape(n, 3)
+        self.N = np.fromiter(chain.from_iterable(f.normal for f in self.facetons), dtype=float,
+                             count=3 * n).reshape(n, 3)
         self.D = np.einsum("ij,ij->i", self.P, self.N)
         self.ground = float(ground)
         if region is not None:

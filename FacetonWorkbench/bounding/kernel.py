@@ -145,8 +145,10 @@ class Setup:
         return s
 
     def _geometric_rank(self) -> np.ndarray:
-        names = np.array(self.names, dtype=object)
-        name_rank = np.argsort(np.argsort(names, kind="stable"), kind="stable")
+        # each name's rank among the names: Python's stable sort by the same comparisons as
+        # a stable np.argsort of them as objects, without the object array
+        name_rank = np.empty(self.n, dtype=np.int64)
+        name_rank[sorted(range(self.n), key=self.names.__getitem__)] = np.arange(self.n)
         order = np.lexsort((name_rank, self.N[:, 2], self.N[:, 1], self.N[:, 0],
                             self.P[:, 2], self.P[:, 1], self.P[:, 0]))
         rank = np.empty(self.n, dtype=np.int64)

@@ -20,7 +20,7 @@ Steps
 
 from __future__ import annotations
 
-from itertools import chain
+from itertools import accumulate, chain
 
 import numpy as np
 
@@ -46,23 +46,17 @@ def assemble_arrays(setup, V, cnt, L) -> Mesh:
 
 
 class _Sets:
-    """Several disjoint sets of facetons seen as one scene for :func:`_assemble`: names,
-    planes and ranks concatenated, each set's rank offset so that sets stay in order."""
+    """Several disjoint sets of facetons seen as one scene for :func:`_assemble`: set k is
+    the next ``sizes[k]`` facetons of the scene's names and planes; ``rank`` orders the
+    facetons set by set, and by the given geometric rank within a set."""
 
-    def __init__(self, setups):
-        self.setups = list(setups)
-        sizes = [s.n for s in self.setups]
-        self.offsets = np.cumsum([0] + sizes[:-1]).astype(np.int64)
+    def __init__(self, names, N, D, rank, sizes, merge):
+        self.nsets = len(sizes)
+        self.offsets = np.cumsum([0] + list(sizes[:-1])).astype(np.int64)
         self.n = int(sum(sizes))
-        self.names = [nm for s in self.setups for nm in s.names]
-        self.N = np.concatenate([s.N for s in self.setups]).reshape(-1, 3)
-        self.D = np.concatenate([s.D for s in self.setups])
-        self.rank = np.concatenate([s.rank + o for s, o in zip(self.setups, self.offsets)])
-        self.set_of = np.repeat(np.arange(len(sizes)), sizes)
-        merges = {s.merge for s in self.setups}
-        if len(merges) != 1:
-            raise ValueError("assemble_many: the sets must share one region and tolerance")
-        self.merge = merges.pop()
+        self.names, self.N, self.D, self.merge = names, N, D, merge
+        self.set_of = np.repeat(np.arange(self.nsets), sizes)
+        self.rank = self.set_of * self.n + rank
 
 
 def assemble_many(setups, polys, labels) -> list:
@@ -76,36 +70,64 @@ def assemble_many(setups, polys, labels) -> list:
     """
     if not setups:
         return []
-    sets = _Sets(setups)
+    merges = {s.merge for s in setups}
+    if len(merges) != 1:
+        raise ValueError("assemble_many: the sets must share one region and tolerance")
+    sizes = [s.n for s in setups]
+    sets = _Sets([nm for s in setups for nm in s.names],
+                 np.concatenate([s.N for s in setups]).reshape(-1, 3),
+                 np.concatenate([s.D for s in setups]),
+                 np.concatenate([s.rank for s in setups]), sizes, merges.pop())
     allp = [p for ps in polys for p in ps]
     alll = [[lab + o if lab >= 0 else lab for lab in labs]
             for ls, o in zip(labels, sets.offsets.tolist()) for labs in ls]
     return _assemble(sets, *_padded(sets.n, allp, alll), sets=sets)
 
 
+def assemble_sets(setup, sizes, polys, labels) -> list:
+    """:func:`assemble_many` for sets of consecutive facetons of one Setup (set k: the next
+    ``sizes[k]`` facetons), with the polygons and labels of the whole Setup (labels are
+    its faceton indices, as the kernel's loop leaves them): mesh k is exactly
+    ``assemble`` of set k alone (``setup.subset``, its labels made its own indices)."""
+    if not len(sizes):
+        return []
+    sets = _Sets(setup.names, setup.N, setup.D, setup.rank, sizes, setup.merge)
+    return _assemble(sets, *_padded(setup.n, polys, labels), sets=sets)
+
+
 def _padded(n, polys, labels):
-    width = max([len(p) for p in polys] + [3])
+    """Polygon lists as padded arrays (V, cnt, L); a polygon under three vertices is empty.
+    All rows are scattered at once (a row at a time costs a numpy call each)."""
+    sizes = [len(p) for p in polys]
+    width = max(sizes + [3])
     V = np.zeros((n, width, 3))
     L = np.zeros((n, width), dtype=np.int64)
-    cnt = np.zeros(n, dtype=np.int64)
-    for i, (p, l) in enumerate(zip(polys, labels)):
-        if len(p) >= 3:
-            V[i, :len(p)] = p
-            L[i, :len(p)] = l
-            cnt[i] = len(p)
+    cnt = np.array(sizes, dtype=np.int64).reshape(n)
+    if min(sizes, default=3) < 3:
+        cnt[cnt < 3] = 0
+        keep = [i for i in range(n) if sizes[i] >= 3]
+        polys, labels = [polys[i] for i in keep], [labels[i] for i in keep]
+    total = int(cnt.sum())
+    if total:
+        rows = np.repeat(np.arange(n), cnt)
+        cols = np.arange(total) - np.repeat(np.cumsum(cnt) - cnt, cnt)
+        # (the floats one by one: fromiter is quicker than converting a list of tuples)
+        V[rows, cols] = np.fromiter(chain.from_iterable(chain.from_iterable(polys)), dtype=float,
+                                    count=3 * total).reshape(total, 3)
+        L[rows, cols] = np.fromiter(chain.from_iterable(labels), dtype=np.int64, count=total)
     return V, cnt, L
 
 
 def _assemble(setup, V, cnt, L, sets: _Sets | None = None) -> list:
     """The steps of the module docstring; returns one Mesh, or one per set of ``sets``."""
     n, width = cnt.shape[0], V.shape[1]
-    nsets = 1 if sets is None else len(sets.setups)
+    nsets = 1 if sets is None else sets.nsets
     set_of = np.zeros(n, dtype=np.int64) if sets is None else sets.set_of
     idx = np.arange(width)[None, :]
     valid = idx < cnt[:, None]
     nxt = np.where(idx + 1 < cnt[:, None], idx + 1, 0)
-    Vn = np.take_along_axis(V, nxt[:, :, None], axis=1)
-    area = 0.5 * np.abs(np.einsum("kc,kc->k", np.where(valid[:, :, None], np.cross(V, Vn), 0.0)
+    Vn = V[np.arange(n)[:, None], nxt]
+    area = 0.5 * np.abs(np.einsum("kc,kc->k", np.where(valid[:, :, None], cross(V, Vn), 0.0)
                                   .sum(axis=1), setup.N))
     perimeter = np.where(valid, np.linalg.norm(Vn - V, axis=2), 0.0).sum(axis=1)
     good = (cnt >= 3) & (area > setup.merge * perimeter)
@@ -121,21 +143,27 @@ def _assemble(setup, V, cnt, L, sets: _Sets | None = None) -> list:
     flat = V[rows][vmask]
     flat_set = np.repeat(set_of[rows], cnt[rows])
     lab = clusters(flat, setup.merge, None if nsets == 1 else flat_set)
-    uniq, inverse = np.unique(lab, return_inverse=True)
+    # a cluster is labelled with its smallest member, which is labelled with itself: the
+    # members labelled with themselves in order, and each point's position among them, are
+    # np.unique(lab, return_inverse=True) (without its sort)
+    roots = lab == np.arange(len(lab))
+    uniq = np.flatnonzero(roots)
+    inverse = (np.cumsum(roots) - 1)[lab]
     verts = flat[uniq]
     ids = np.full((len(rows), width), -1, dtype=np.int64)
     ids[vmask] = inverse
     rc = cnt[rows]
-    nid = np.take_along_axis(ids, nxt[rows], axis=1)
+    nid = ids[np.arange(len(rows))[:, None], nxt[rows]]
     collapsed = ((ids == nid) & vmask).any(axis=1)
     ids_l = ids.tolist()
     labs_l = L[rows].tolist()
+    rc_l, collapsed_l = rc.tolist(), collapsed.tolist()
     faces, flabels, owners_idx = [], [], []
     for k, i in enumerate(rows.tolist()):
-        m = int(rc[k])
+        m = rc_l[k]
         f = ids_l[k][:m]
         labs = labs_l[k][:m]
-        if not collapsed[k] and len(set(f)) == m:
+        if not collapsed_l[k] and len(set(f)) == m:
             faces.append(f)  # untouched by fusion: width checked above
             flabels.append(labs)
             owners_idx.append(i)
@@ -160,6 +188,14 @@ def _assemble(setup, V, cnt, L, sets: _Sets | None = None) -> list:
     return _split(setup, sets, set_of, verts, flat_set[uniq], faces, flabels, owners_idx, empty)
 
 
+def cross(a, b):
+    """``np.cross`` of arrays of 3-vectors (last axis): the same products and differences,
+    in fewer numpy calls."""
+    a0, a1, a2 = a[..., 0], a[..., 1], a[..., 2]
+    b0, b1, b2 = b[..., 0], b[..., 1], b[..., 2]
+    return np.stack([a1 * b2 - a2 * b1, a2 * b0 - a0 * b2, a0 * b1 - a1 * b0], axis=-1)
+
+
 def _split(setup, sets, set_of, verts, vert_set, faces, flabels, owners_idx, empty) -> list:
     """Meshes from the assembled arrays: one, or one per set (faces and vertices of a set
     are contiguous, sets being in order), with names, box faces and edge sources."""
@@ -172,7 +208,7 @@ def _split(setup, sets, set_of, verts, vert_set, faces, flabels, owners_idx, emp
         parts = [(0, len(faces), 0, len(verts), 0, empty)]
     else:
         face_set = set_of[np.asarray(owners_idx, dtype=np.int64)]
-        nsets = len(sets.setups)
+        nsets = sets.nsets
         fstart = np.searchsorted(face_set, np.arange(nsets + 1))
         vstart = np.searchsorted(vert_set, np.arange(nsets + 1))
         empties = [[] for _ in range(nsets)]
@@ -180,15 +216,19 @@ def _split(setup, sets, set_of, verts, vert_set, faces, flabels, owners_idx, emp
             empties[set_of[i]].append(i)
         parts = [(int(fstart[k]), int(fstart[k + 1]), int(vstart[k]), int(vstart[k + 1]),
                   int(sets.offsets[k]), empties[k]) for k in range(nsets)]
+    # every edge's source in one pass, then cut per face
+    flat = list(map(table.__getitem__, chain.from_iterable(flabels)))
+    ends = list(accumulate(map(len, flabels)))
+    sources = [tuple(flat[a:b]) for a, b in zip([0] + ends, ends)]
     out = []
     for f0, f1, v0, v1, o, emp in parts:
         fl = flabels[f0:f1]
         box = tuple(fi for fi, labs in enumerate(fl) if P.BOX in labs)
-        sources = [tuple(map(table.__getitem__, labs)) for labs in fl]
+        # (Mesh makes the faces tuples)
         fs = faces[f0:f1] if v0 == 0 else [[v - v0 for v in f] for f in faces[f0:f1]]
-        out.append(Mesh(verts[v0:v1], [tuple(f) for f in fs],
-                        [names[i] for i in owners_idx[f0:f1]], box_faces=box,
-                        edge_sources=sources, empty=tuple(sorted(names[i] for i in emp))))
+        out.append(Mesh(verts[v0:v1], fs, [names[i] for i in owners_idx[f0:f1]], box_faces=box,
+                        edge_sources=sources[f0:f1],
+                        empty=tuple(sorted(names[i] for i in emp))))
     return out
 
 
@@ -218,7 +258,7 @@ def _t_candidates(setup, verts, faces, flabels, owners_idx):
     """(face, vertex) pairs where the vertex, taken from a face that bounds this face or
     that this face bounds, lies on this face's plane but is not one of its corners."""
     nf = len(faces)
-    sizes = np.fromiter((len(f) for f in faces), dtype=np.int64, count=nf)
+    sizes = np.array(list(map(len, faces)), dtype=np.int64)
     starts = np.cumsum(sizes) - sizes
     fv_face = np.repeat(np.arange(nf), sizes)
     fv_vert = np.fromiter(chain.from_iterable(faces), dtype=np.int64, count=int(sizes.sum()))
@@ -229,7 +269,7 @@ def _t_candidates(setup, verts, faces, flabels, owners_idx):
     ok = (other >= 0) & (other != fv_face)
     a = np.concatenate([fv_face[ok], other[ok]])
     b = np.concatenate([other[ok], fv_face[ok]])
-    pair = np.unique(a * nf + b)
+    pair = _unique(a * nf + b)
     a, b = pair // nf, pair % nf
     # every vertex of face b is a candidate for face a
     cnt = sizes[b]
@@ -239,10 +279,18 @@ def _t_candidates(setup, verts, faces, flabels, owners_idx):
     o = np.asarray(owners_idx, dtype=np.int64)[cf]
     on = np.abs(np.einsum("ij,ij->i", verts[cv], setup.N[o]) - setup.D[o]) <= setup.merge
     cf, cv = cf[on], cv[on]
-    key = np.unique(cf * len(verts) + cv)
-    own = fv_face * len(verts) + fv_vert
-    key = key[~np.isin(key, own)]
+    key = _unique(cf * len(verts) + cv)
+    # not one of the face's own corners (np.isin, by a binary search in the sorted corners)
+    own = np.sort(fv_face * len(verts) + fv_vert)
+    at = np.minimum(np.searchsorted(own, key), len(own) - 1)
+    key = key[own[at] != key]
     return key // len(verts), key % len(verts)
+
+
+def _unique(x):
+    """``np.unique(x)`` for an int array, in fewer steps."""
+    x = np.sort(x)
+    return x[np.r_[True, x[1:] != x[:-1]]] if len(x) else x
 
 
 def _insert_t_vertices(setup, verts, faces, flabels, owners_idx):

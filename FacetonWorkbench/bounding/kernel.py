@@ -44,7 +44,9 @@ fails for good, and the result is the same as processing every pair in order.
   the region's twelve edges), not by clipping: see :func:`initial_arrays`.
 * Small scenes (up to ``ALL_PAIRS_MAX`` facetons) run every pair through those reach
   tests in plain Python (:class:`ListState`): below a few hundred pairs numpy's per-call
-  overhead costs more than the arithmetic it would vectorise.
+  overhead costs more than the arithmetic it would vectorise. The pairs are sorted and
+  looped over in distance bands; before each band after the first, the pairs beyond reach
+  of the polygons as they stand are dropped in one vectorised test.
 * Larger scenes generate pairs lazily in distance bands (each twice as long as the one
   before), only for facetons whose polygon still reaches that far (no all-pairs array:
   10,000 facetons fit in about 200 MiB). The grid search for a band looks no farther than
@@ -63,12 +65,13 @@ fails for good, and the result is the same as processing every pair in order.
 from __future__ import annotations
 
 import math
+from itertools import chain
 from typing import List, Sequence
 
 import numpy as np
 
 from . import polygon as P
-from .assemble import assemble, assemble_arrays
+from .assemble import assemble, assemble_arrays, cross
 from .faceton import Faceton
 from .mesh import Mesh
 from .spatial import neighbours, pairs_within, triu_pairs
@@ -90,8 +93,11 @@ class Setup:
         n = len(self.facetons)
         self.n = n
         self.names = [f.name for f in self.facetons]
-        self.P = np.array([f.point for f in self.facetons], dtype=float).reshape(n, 3)
-        self.N = np.array([f.normal for f in self.facetons], dtype=float).reshape(n, 3)
+        # (the floats one by one: fromiter is quicker than converting a list of tuples)
+        self.P = np.fromiter(chain.from_iterable(f.point for f in self.facetons), dtype=float,
+                             count=3 * n).reshape(n, 3)
+        self.N = np.fromiter(chain.from_iterable(f.normal for f in self.facetons), dtype=float,
+                             count=3 * n).reshape(n, 3)
         self.D = np.einsum("ij,ij->i", self.P, self.N)
         self.ground = float(ground)
         if region is not None:
@@ -117,24 +123,32 @@ class Setup:
         self.rank = self._geometric_rank()
 
     def subset(self, lo: int, hi: int) -> "Setup":
-        """The Setup of facetons ``lo`` to ``hi - 1`` of this one, in this one's region: what
-        ``Setup(facetons[lo:hi], ground, None, region=self)`` gives, from this one's rows.
-        Its geometric rank is the order of this one's rank among them: the same keys, and
-        names are unique, so the subset's own sort orders them alike."""
+        """The Setup of facetons ``lo`` to ``hi - 1`` of this one (see :meth:`take`)."""
+        return self.take(list(range(lo, hi)))
+
+    def take(self, rows: Sequence[int]) -> "Setup":
+        """The Setup of facetons ``rows`` of this one, in this one's region: what
+        ``Setup([facetons[i] for i in rows], ground, None, region=self)`` gives, from this
+        one's rows. Its geometric rank is the order of this one's rank among them: the same
+        keys, and names are unique, so the subset's own sort orders them alike."""
         s = Setup.__new__(Setup)
-        s.facetons, s.names = self.facetons[lo:hi], self.names[lo:hi]
-        s.n = hi - lo
-        s.P, s.N, s.D = self.P[lo:hi], self.N[lo:hi], self.D[lo:hi]
+        s.facetons = [self.facetons[i] for i in rows]
+        s.names = [self.names[i] for i in rows]
+        s.n = len(rows)
+        idx = np.asarray(rows, dtype=np.int64)
+        s.P, s.N, s.D = self.P[idx], self.N[idx], self.D[idx]
         s.ground = self.ground
         s.box_lo, s.box_hi = self.box_lo.copy(), self.box_hi.copy()
         s.scale, s.eps, s.merge, s.quantum = self.scale, self.eps, self.merge, self.quantum
         s.rank = np.empty(s.n, dtype=np.int64)
-        s.rank[np.argsort(self.rank[lo:hi], kind="stable")] = np.arange(s.n)
+        s.rank[np.argsort(self.rank[idx], kind="stable")] = np.arange(s.n)
         return s
 
     def _geometric_rank(self) -> np.ndarray:
-        names = np.array(self.names, dtype=object)
-        name_rank = np.argsort(np.argsort(names, kind="stable"), kind="stable")
+        # each name's rank among the names: Python's stable sort by the same comparisons as
+        # a stable np.argsort of them as objects, without the object array
+        name_rank = np.empty(self.n, dtype=np.int64)
+        name_rank[sorted(range(self.n), key=self.names.__getitem__)] = np.arange(self.n)
         order = np.lexsort((name_rank, self.N[:, 2], self.N[:, 1], self.N[:, 0],
                             self.P[:, 2], self.P[:, 1], self.P[:, 0]))
         rank = np.empty(self.n, dtype=np.int64)
@@ -159,10 +173,9 @@ def validate(facetons) -> List[Faceton]:
 def _basis(normals: np.ndarray):
     """Orthonormal (e1, e2) per normal with e1 x e2 = n."""
     helper = np.where(np.abs(normals[:, [0]]) < 0.9, [[1.0, 0.0, 0.0]], [[0.0, 1.0, 0.0]])
-    e1 = np.cross(normals, helper)
+    e1 = cross(normals, helper)
     e1 /= np.linalg.norm(e1, axis=1, keepdims=True)
-    e2 = np.cross(normals, e1)
-    return e1, e2
+    return e1, cross(normals, e1)
 
 
 def _clip_all(V, cnt, lab, n, d, new_label, eps, s=None):
@@ -261,7 +274,7 @@ def initial_arrays(setup: Setup):
     num = (setup.D[:, None] - N @ c0.T) * sign
     slack = setup.eps * np.abs(na)                              # eps of length along the edge
     hit = (along > 0) & (num >= -slack) & (num <= along + slack)
-    t = np.clip(np.where(hit, num, 0.0) / np.where(hit, along, 1.0), 0.0, 1.0)
+    t = np.minimum(np.maximum(np.where(hit, num, 0.0) / np.where(hit, along, 1.0), 0.0), 1.0)
     pts = np.repeat(c0[None, :, :], n, axis=0)
     rows = np.arange(n)[:, None]
     pts[rows, np.arange(12)[None, :], axis[None, :]] += t * length[None, :]
@@ -275,20 +288,17 @@ def initial_arrays(setup: Setup):
     order = np.argsort(ang, axis=1, kind="stable")
     width = max(int(cnt.max()), 3)
     order = order[:, :width]
-    V = np.take_along_axis(pts, order[:, :, None], axis=1)
+    V = pts[rows, order]
     # faces each corner lies on: its edge's two, and an end face when it is at a corner
-    near = np.abs(V[:, :, :, None] - faces[None, None, None, :].reshape(1, 1, 1, 6))
-    fmask = 1 << np.arange(6)
-    on = np.zeros(V.shape[:2], dtype=np.int64)
-    for f, c in enumerate((0, 0, 1, 1, 2, 2)):
-        on |= np.where(near[:, :, c, f] <= setup.merge, fmask[f], 0)
-    on |= emask[order]
+    # (face f lies across coordinate f // 2; distinct bits, so their sum is their union)
+    near = np.abs(V[:, :, [0, 0, 1, 1, 2, 2]] - faces) <= setup.merge
+    on = (near * (1 << np.arange(6))).sum(axis=2) | emask[order]
     lab = _face_labels(on, cnt, setup)
     # fuse corners closer than the merge tolerance, per row (rare: planes through corners)
     idx = np.arange(width)[None, :]
     valid = idx < cnt[:, None]
     nxt = np.where(idx + 1 < cnt[:, None], idx + 1, 0)
-    gap = np.linalg.norm(np.take_along_axis(V, nxt[:, :, None], axis=1) - V, axis=2)
+    gap = np.linalg.norm(V[rows, nxt] - V, axis=2)
     for i in np.nonzero(((gap <= setup.merge) & valid).any(axis=1))[0].tolist():
         m = int(cnt[i])
         keep = [0]          # the first corner of each run of fused corners
@@ -319,7 +329,7 @@ def _face_labels(on, cnt, setup: Setup):
     width = on.shape[1]
     idx = np.arange(width)[None, :]
     nxt = np.where(idx + 1 < cnt[:, None], idx + 1, 0)
-    common = on & np.take_along_axis(on, nxt, axis=1)
+    common = on & on[np.arange(len(on))[:, None], nxt]
     lowest = common & -common                                   # lowest set bit
     ground_face = setup.ground >= setup.box_lo[2]
     return np.where((lowest == 32) & ground_face, P.GROUND, P.BOX).astype(np.int64)
@@ -328,9 +338,9 @@ def _face_labels(on, cnt, setup: Setup):
 def initial_polygons(setup: Setup):
     """:func:`initial_arrays` as Python polygon lists (vertex tuples, edge labels)."""
     V, cnt, lab = initial_arrays(setup)
-    Vl, Ll = V.tolist(), lab.tolist()
-    polys = [[tuple(v) for v in Vl[i][:int(cnt[i])]] for i in range(setup.n)]
-    labels = [Ll[i][:int(cnt[i])] for i in range(setup.n)]
+    Vl, Ll, cl = V.tolist(), lab.tolist(), cnt.tolist()
+    polys = [list(map(tuple, Vl[i][:cl[i]])) for i in range(setup.n)]
+    labels = [Ll[i][:cl[i]] for i in range(setup.n)]
     return polys, labels
 
 
@@ -463,20 +473,21 @@ class State:
             return False  # coincident points: duplicates do not interact
         wx, wy, wz = wx / ln, wy / ln, wz / ln
         mid = 0.5 * ((pi[0] + pj[0]) * wx + (pi[1] + pj[1]) * wy + (pi[2] + pj[2]) * wz)
-        polys = {i: self.poly(i), j: self.poly(j)}
-        sides = {a: P.signed(polys[a][0], wx, wy, wz, mid, sign)
-                 for a, sign in ((i, -1.0), (j, 1.0))}
+        poly_i, labs_i = self.poly(i)
+        poly_j, labs_j = self.poly(j)
+        side_i = P.signed(poly_i, wx, wy, wz, mid, -1.0)
+        side_j = P.signed(poly_j, wx, wy, wz, mid, 1.0)
         # neither polygon crosses the bisector: they cannot overlap, nothing to split
-        if min(sides[i]) >= -s.eps and min(sides[j]) >= -s.eps:
+        if min(side_i) >= -s.eps and min(side_j) >= -s.eps:
             return False
-        other = polys[j][0] if dot > 0 else polys[j][0][::-1]
-        if P.overlap_area(polys[i][0], other, ni, s.eps, s.merge) <= s.merge ** 2:
+        other = poly_j if dot > 0 else poly_j[::-1]
+        if P.overlap_area(poly_i, other, ni, s.eps, s.merge) <= s.merge ** 2:
             return False  # the polygons must share positive area
         changed = False
-        for a, partner in ((i, j), (j, i)):
-            poly, labs = polys[a]
-            if min(sides[a]) < -s.eps:
-                self._store(a, *P.clip(poly, labs, sides[a], partner, s.eps, s.merge))
+        for a, partner, poly, labs, side in ((i, j, poly_i, labs_i, side_i),
+                                             (j, i, poly_j, labs_j, side_j)):
+            if min(side) < -s.eps:
+                self._store(a, *P.clip(poly, labs, side, partner, s.eps, s.merge))
                 changed = True
         return changed
 
@@ -560,11 +571,12 @@ class ListState(State):
 
     def __init__(self, setup: Setup, polys, labels):
         self.s = setup
-        self.pts = [tuple(p) for p in setup.P.tolist()]
-        self.nrm = [tuple(v) for v in setup.N.tolist()]
+        self.pts = list(map(tuple, setup.P.tolist()))
+        self.nrm = list(map(tuple, setup.N.tolist()))
         self.off = setup.D.tolist()
-        self._polys = [list(p) for p in polys]
-        self._labels = [list(l) for l in labels]
+        # (the loop replaces a polygon's lists, never changes them: no need to copy them)
+        self._polys = list(polys)
+        self._labels = list(labels)
         self.cnt = [len(p) for p in self._polys]
         self.r = [P.radius(p, self.pts[i]) if p else 0.0 for i, p in enumerate(self._polys)]
         self._stale = [0] * setup.n  # clips since the radius of a long polygon was measured
@@ -594,30 +606,109 @@ class ListState(State):
         self._stale[i] = 0
         self.r[i] = P.radius(poly, self.pts[i]) if poly else 0.0
 
+    def _pair(self, i, j, side_i, side_j) -> bool:
+        """:meth:`State.process` for a pair that passed :meth:`run`'s reach tests (so both
+        polygons are there), on the lists: the same steps and arithmetic in fewer calls,
+        with the sides of the points (``side_i``: p_i's signed distance to plane j) that
+        those tests computed."""
+        ni, nj = self.nrm[i], self.nrm[j]
+        ux = ni[1] * nj[2] - ni[2] * nj[1]
+        uy = ni[2] * nj[0] - ni[0] * nj[2]
+        uz = ni[0] * nj[1] - ni[1] * nj[0]
+        ln = math.sqrt(ux * ux + uy * uy + uz * uz)
+        if ln < PARALLEL:
+            return self._coplanar(i, j)
+        ux, uy, uz = ux / ln, uy / ln, uz / ln
+        eps = self.s.eps
+        pi, pj = self._polys[i], self._polys[j]
+        # the signed vertex distances (polygon.signed), negated up front where the point
+        # lies on the negative side (as State._cut does before clipping): the chord is the
+        # same bits either way (its tests are symmetric, sa / (sa - sb) is unchanged)
+        nx, ny, nz = nj
+        d = self.off[j]
+        si = [-(x * nx + y * ny + z * nz - d) for x, y, z in pi] if side_i < 0 else \
+            [x * nx + y * ny + z * nz - d for x, y, z in pi]
+        ci = P.chord(pi, si, ux, uy, uz, eps)
+        if ci is None:
+            return False
+        nx, ny, nz = ni
+        d = self.off[i]
+        sj = [-(x * nx + y * ny + z * nz - d) for x, y, z in pj] if side_j < 0 else \
+            [x * nx + y * ny + z * nz - d for x, y, z in pj]
+        cj = P.chord(pj, sj, ux, uy, uz, eps)
+        if cj is None or min(ci[1], cj[1]) - max(ci[0], cj[0]) <= self.s.merge:
+            return False
+        a = self._clip(i, pi, si, side_i, j)
+        b = self._clip(j, pj, sj, side_j, i)
+        return a or b
+
+    def _clip(self, i, poly, s_i, side, j) -> bool:
+        """:meth:`State._cut` with the side of p_i given and ``s_i`` already signed by it."""
+        eps = self.s.eps
+        if abs(side) <= eps or min(s_i) >= -eps:
+            return False  # no side, or already on its side
+        self._store(i, *P.clip(poly, self._labels[i], s_i, j, eps, self.s.merge))
+        return True
+
     def run(self, ii, jj, dist, stats):
         """Every pair in order, with the reach tests of :func:`_screen` done in Python."""
         r, pts, nrm, off = self.r, self.pts, self.nrm, self.off
         merge = self.s.merge
-        screened = cuts = cand = 0
+        cuts = cand = 0
         ii, jj = _canonical(self.s, ii, jj)
         for i, j, d in zip(ii.tolist(), jj.tolist(), dist.tolist()):
-            screened += 1
             ri, rj = r[i], r[j]
             if d > ri + rj + merge or not ri or not rj:
                 continue
             p, n = pts[i], nrm[j]
-            if abs(p[0] * n[0] + p[1] * n[1] + p[2] * n[2] - off[j]) > ri + merge:
+            side_i = p[0] * n[0] + p[1] * n[1] + p[2] * n[2] - off[j]
+            if abs(side_i) > ri + merge:
                 continue
             p, n = pts[j], nrm[i]
-            if abs(p[0] * n[0] + p[1] * n[1] + p[2] * n[2] - off[i]) > rj + merge:
+            side_j = p[0] * n[0] + p[1] * n[1] + p[2] * n[2] - off[i]
+            if abs(side_j) > rj + merge:
                 continue
             cand += 1
-            cuts += self.process(i, j)
-        stats["screened"] += screened
+            cuts += self._pair(i, j, side_i, side_j)
+        stats["screened"] += len(ii)
         stats["candidates"] += cand
         stats["cuts"] += cuts
 
+    def run_bands(self, ii, jj, dist, dq, stats):
+        """:meth:`run` on pairs in any order (``dq``: their distances in quanta), band by
+        band of distance, each band twice as long as the one before. Before a band is
+        ordered, the pairs that the first reach test rejects with the radii as they stand
+        are dropped: radii only shrink (up to rounding, covered by a ``merge`` of slack), so
+        the loop would reject them too. The far pairs of a scene whose polygons have closed
+        in (the rooms of a house) are then neither sorted nor looped over."""
+        s = self.s
+        if len(ii) <= ONE_BAND:
+            o = _order(s, ii, jj, dq)
+            self.run(ii[o], jj[o], dist[o], stats)
+            return
+        lim = 2.0 * s.merge
+        pts_diag = float(np.linalg.norm(s.P.max(axis=0) - s.P.min(axis=0)))
+        hi_q = max(1, int(math.ceil(pts_diag / max(1.0, s.n ** (1.0 / 3.0)) / s.quantum)))
+        while True:
+            band = dq <= hi_q
+            o = np.nonzero(band)[0]
+            o = o[_order(s, ii[o], jj[o], dq[o])]
+            self.run(ii[o], jj[o], dist[o], stats)
+            if len(o) == len(ii):
+                return
+            far = ~band
+            ii, jj, dist, dq = ii[far], jj[far], dist[far], dq[far]
+            r = np.array(self.r)
+            ri, rj = r[ii], r[jj]
+            keep = (dist <= ri + rj + lim) & (ri > 0) & (rj > 0)
+            stats["screened"] += len(ii) - int(np.count_nonzero(keep))
+            ii, jj, dist, dq = ii[keep], jj[keep], dist[keep], dq[keep]
+            if not len(ii):
+                return
+            hi_q *= 2
 
+
+ONE_BAND = 128  # up to this many pairs, ListState.run_bands takes them in one band
 PARALLEL = 1e-12  # |n_a x n_b| below this: the planes are parallel
 STALE_CLIPS = 8  # a long polygon's reach radius is measured again after this many clips
 
@@ -730,8 +821,13 @@ def _canonical(setup: Setup, ii, jj):
 
 
 def _order(setup: Setup, ii, jj, dq):
+    """The processing order of pairs: by distance in quanta, then by the facetons' ranks."""
     ri, rj = setup.rank[ii], setup.rank[jj]
     gmin, gmax = np.minimum(ri, rj), np.maximum(ri, rj)
+    n = max(setup.n, 1)
+    if len(dq) > 64 and int(dq.max()) < (1 << 62) // (n * n):
+        # (dq, gmin, gmax) as one int64 key in the same order: one sort, not three passes
+        return np.argsort((dq * n + gmin) * n + gmax, kind="stable")
     return np.lexsort((gmax, gmin, dq))
 
 
@@ -791,11 +887,17 @@ def _ready(a, b, n):
     return (first[a] == pos) & (first[b] == pos)
 
 
-def _all_pairs(setup: Setup):
+def _pairs(setup: Setup):
+    """Every pair (ii, jj), ii < jj, with its distance and the distance in quanta."""
     ii, jj = triu_pairs(setup.n)
     diff = setup.P[ii] - setup.P[jj]
     dist = np.sqrt(np.einsum("ij,ij->i", diff, diff))
-    dq = np.rint(dist / setup.quantum).astype(np.int64)
+    return ii, jj, dist, np.rint(dist / setup.quantum).astype(np.int64)
+
+
+def _all_pairs(setup: Setup):
+    """Every pair in processing order, with its distance."""
+    ii, jj, dist, dq = _pairs(setup)
     o = _order(setup, ii, jj, dq)
     return ii[o], jj[o], dist[o]
 
@@ -869,7 +971,7 @@ def bound_setup(setup: Setup, stats: dict | None = None) -> Mesh:
     st = {"screened": 0, "candidates": 0, "cuts": 0, "bands": 0, "rounds": 0}
     if setup.n <= ALL_PAIRS_MAX:
         state = ListState(setup, *initial_polygons(setup))
-        state.run(*_all_pairs(setup), st)
+        state.run_bands(*_pairs(setup), st)
     else:
         state = State(setup, arrays=initial_arrays(setup))
         _banded(state, st)

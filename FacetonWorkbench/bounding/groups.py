@@ -1024,7 +1024,7 @@ class _Pieces:
         ``last``: faces whose cuts are applied after all others'; ``late``: cuts (on the
         other unit's passive faces) applied to a face after its other cuts, unless one of
         those lies on the same plane (one line, one group); with ``drop_late`` they are
-        not applied at all, and listed in ``dropped`` as (face, cut). ``face_order``: the
+        not applied at all (:func:`_dropped` lists them). ``face_order``: the
         order in which faces are split, when not that of their first cuts (the cuts given
         are a part of the pair's, :func:`_trim_pair`)."""
         self.ctx, self.U = ctx, U
@@ -1082,7 +1082,6 @@ class _Pieces:
         owner = U.owner
         ckey = [c.key for c in cuts].__getitem__
         Nt = ctx.Nt  # the owners' normals as tuples (N.tolist() rows)
-        self.dropped: List[tuple] = []
         if late:
             pk = self.pk
             for fi, ks in self.face_cuts.items():
@@ -1091,11 +1090,10 @@ class _Pieces:
                 if tail:
                     head = [k for k in ks if not (k in late and pk[k] not in early)]
                     head.sort(key=ckey)
-                    tail.sort(key=ckey)
                     if drop_late:
                         ks[:] = head
-                        self.dropped.extend((fi, k) for k in tail)
                     else:
+                        tail.sort(key=ckey)
                         ks[:] = head + tail
                 else:
                     ks.sort(key=ckey)

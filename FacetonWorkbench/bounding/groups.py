@@ -149,7 +149,8 @@ G8. **Contacts along existing edges.** Cuts through a face make barriers, and so
 G9. **Assembly of a group's mesh.** The trimmed units are put together: vertices closer
     than ``merge`` fused, vertices lying on another face's edge along an intersection line
     inserted (T-junctions), coplanar pieces of one faceton that share an edge used by no
-    other face merged back while their union is convex, windings made consistent and closed
+    other face merged back while their union is convex (every corner turning left and every
+    vertex inside every edge's line, within ``merge``), windings made consistent and closed
     shells turned outwards. Faces stay convex; a faceton may own several faces when what is
     left of it is not convex.
 

@@ -420,13 +420,10 @@ class State:
             return False
         s = self.s
         ni, nj = self.nrm[i], self.nrm[j]
-        ux = ni[1] * nj[2] - ni[2] * nj[1]
-        uy = ni[2] * nj[0] - ni[0] * nj[2]
-        uz = ni[0] * nj[1] - ni[1] * nj[0]
-        ln = math.sqrt(ux * ux + uy * uy + uz * uz)
-        if ln < PARALLEL:
+        u = _line_direction(ni, nj)
+        if u is None:
             return self._coplanar(i, j)
-        ux, uy, uz = ux / ln, uy / ln, uz / ln
+        ux, uy, uz = u
         pi, li = self.poly(i)
         si = P.signed(pi, nj[0], nj[1], nj[2], self.off[j])
         ci = P.chord(pi, si, ux, uy, uz, s.eps)
@@ -612,13 +609,10 @@ class ListState(State):
         with the sides of the points (``side_i``: p_i's signed distance to plane j) that
         those tests computed."""
         ni, nj = self.nrm[i], self.nrm[j]
-        ux = ni[1] * nj[2] - ni[2] * nj[1]
-        uy = ni[2] * nj[0] - ni[0] * nj[2]
-        uz = ni[0] * nj[1] - ni[1] * nj[0]
-        ln = math.sqrt(ux * ux + uy * uy + uz * uz)
-        if ln < PARALLEL:
+        u = _line_direction(ni, nj)
+        if u is None:
             return self._coplanar(i, j)
-        ux, uy, uz = ux / ln, uy / ln, uz / ln
+        ux, uy, uz = u
         eps = self.s.eps
         pi, pj = self._polys[i], self._polys[j]
         # the signed vertex distances (polygon.signed), negated up front where the point
@@ -710,6 +704,18 @@ class ListState(State):
 
 ONE_BAND = 128  # up to this many pairs, ListState.run_bands takes them in one band
 PARALLEL = 1e-12  # |n_a x n_b| below this: the planes are parallel
+
+
+def _line_direction(ni, nj):
+    """The unit direction n_i x n_j / |n_i x n_j| of two planes' line (normals as tuples),
+    or None when the planes are parallel (|n_i x n_j| < PARALLEL)."""
+    ux = ni[1] * nj[2] - ni[2] * nj[1]
+    uy = ni[2] * nj[0] - ni[0] * nj[2]
+    uz = ni[0] * nj[1] - ni[1] * nj[0]
+    ln = math.sqrt(ux * ux + uy * uy + uz * uz)
+    if ln < PARALLEL:
+        return None
+    return ux / ln, uy / ln, uz / ln
 STALE_CLIPS = 8  # a long polygon's reach radius is measured again after this many clips
 
 

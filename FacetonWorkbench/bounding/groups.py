@@ -168,6 +168,7 @@ import time
 from collections import defaultdict
 from contextlib import contextmanager
 from itertools import chain
+from operator import gt
 from dataclasses import dataclass, field
 from typing import Dict, List, Optional, Sequence
 
@@ -530,9 +531,10 @@ class _Unit:
         self.flo, self.fhi = lo, hi
         self.lo = lo.min(axis=0) if len(lo) else np.full(3, np.inf)
         self.hi = hi.max(axis=0) if len(hi) else np.full(3, -np.inf)
+        # the box as lists, its top grown by merge (for the first test of _find_cuts)
+        self.reach = (self.lo.tolist(), (self.hi + self.ctx.merge).tolist())
         self._comp = comp
         self._members = None
-        self._padded = None
 
     def inward(self, ids, pts, n):
         """:func:`_inward` of the polygon ``ids`` (points ``pts``) with its owner's normal
@@ -801,20 +803,11 @@ class _Cut:
 
     @classmethod
     def made(cls, fa, fb, x0, u, t0, t1, mid, A, B, ut):
-        """A cut whose midpoint, ends and direction (lists) were computed by the caller."""
+        """A cut whose midpoint, ends and direction (tuples) were computed by the caller."""
         c = cls.__new__(cls)
         c.fa, c.fb, c.x0, c.u, c.t0, c.t1 = fa, fb, x0, u, t0, t1
-        c.key, c.A, c.B = tuple(mid), tuple(A), tuple(B)
-        c.ut = tuple(ut)
+        c.key, c.A, c.B, c.ut = mid, A, B, ut
         return c
-
-
-def _padded(U: _Unit) -> np.ndarray:
-    """The unit's faces as an (F, cap, 3) array, each padded with its last vertex (the
-    padding adds zero-length edges, which change no chord)."""
-    if U._padded is None:
-        U._padded = U.Va[_padded_ids(U.faces)]
-    return U._padded
 
 
 def _padded_ids(faces) -> np.ndarray:
@@ -826,27 +819,43 @@ def _padded_ids(faces) -> np.ndarray:
     return flat[starts[:, None] + np.minimum(np.arange(int(L.max()))[None, :], (L - 1)[:, None])]
 
 
+def _closed_columns(polys) -> np.ndarray:
+    """Vertex ids of ``polys`` as a (cap + 1, k) array, one column per polygon: padded with
+    its last vertex to the length ``cap`` of the longest, then closed with its first
+    vertex, so that its edges are the row pairs (v, v + 1) (the padding adds zero-length
+    edges, which change no chord). Polygons along the last axis: numpy's loops are slow on
+    a short inner axis (the vertices)."""
+    k = len(polys)
+    L = np.fromiter(map(len, polys), dtype=np.int64, count=k)
+    flat = np.fromiter(chain.from_iterable(polys), dtype=np.int64, count=int(L.sum()))
+    row = np.arange(int(L.max()) + 1)
+    row[-1] = 0
+    return flat[(np.cumsum(L) - L) + np.minimum(row[:, None], L - 1)]
+
+
 def _chords(P: np.ndarray, n: np.ndarray, d: np.ndarray, u: np.ndarray, eps: float):
-    """Vectorised chords: interval along ``u`` of each padded polygon ``P[k]`` on the plane
-    ``n[k] . x = d[k]`` (closed: vertices within eps count); lo > hi where they miss."""
-    s = np.einsum("kvc,kc->kv", P, n) - d[:, None]
-    t = np.einsum("kvc,kc->kv", P, u)
-    sb = np.concatenate((s[:, 1:], s[:, :1]), axis=1)  # the next vertex's (np.roll, cheaper)
-    tb = np.concatenate((t[:, 1:], t[:, :1]), axis=1)
-    on = np.abs(s) <= eps
-    cross = ((s > eps) & (sb < -eps)) | ((s < -eps) & (sb > eps))
-    with np.errstate(divide="ignore", invalid="ignore"):
-        tx = t + (tb - t) * np.where(cross, s / (s - sb), 0.0)
-    lo = np.minimum(np.where(on, t, np.inf).min(axis=1), np.where(cross, tx, np.inf).min(axis=1))
-    hi = np.maximum(np.where(on, t, -np.inf).max(axis=1), np.where(cross, tx, -np.inf).max(axis=1))
-    return lo, hi
+    """Vectorised chords: interval along ``u[k]`` of each closed padded polygon ``P[:, k]``
+    (:func:`_closed_columns`) on the plane ``n[k] . x = d[k]`` (closed: vertices within eps
+    count); lo = inf, hi = -inf where they miss. (``P``, ``n`` and ``u`` C-contiguous:
+    einsum's sum of three products depends on the layout.)"""
+    s = np.einsum("vkc,kc->vk", P, n) - d
+    t = np.einsum("vkc,kc->vk", P, u)
+    sa, sb, ta, tb = s[:-1], s[1:], t[:-1], t[1:]  # each edge's two ends
+    on = np.abs(sa) <= eps
+    pos, neg = s > eps, s < -eps
+    cross = (pos[:-1] & neg[1:]) | (neg[:-1] & pos[1:])
+    # (the division only where an edge crosses: no 0 / 0 to silence elsewhere)
+    tx = ta + (tb - ta) * np.divide(sa, sa - sb, out=np.zeros_like(sa), where=cross)
+    # a vertex is on the plane or its edge crosses it, never both: one value per vertex,
+    # whose min and max are those of the two sets (min and max round nothing)
+    val, ok = np.where(on, ta, tx), on | cross
+    return np.where(ok, val, np.inf).min(axis=0), np.where(ok, val, -np.inf).max(axis=0)
 
 
-def _widened(P: np.ndarray, cap: int) -> np.ndarray:
-    """Padded faces (F, w, 3) as (F, cap, 3), each padded further with its last vertex."""
-    if P.shape[1] == cap:
-        return P
-    return np.concatenate((P, np.repeat(P[:, -1:], cap - P.shape[1], axis=1)), axis=1)
+# np.cross's products, column by column (same bits, without its cost on small arrays; take,
+# not [:, _NEXT], keeps the rows contiguous, as np.cross gives them: einsum and matmul sum a
+# row's products in an order that depends on the layout)
+_NEXT, _PREV = np.array([1, 2, 0]), np.array([2, 0, 1])
 
 
 def _find_cuts(ctx: _Context, A: _Unit, B: _Unit):
@@ -855,42 +864,50 @@ def _find_cuts(ctx: _Context, A: _Unit, B: _Unit):
     if not len(A.faces) or not len(B.faces):
         return []
     m = ctx.merge
-    if (A.lo > B.hi + m).any() or (B.lo > A.hi + m).any():
+    # the units' boxes first: A.lo > B.hi + m or B.lo > A.hi + m somewhere, on Python
+    # floats (numpy's per-call cost is most of this test, and most pairs are far apart)
+    (alo, ahi), (blo, bhi) = A.reach, B.reach
+    if any(map(gt, alo, bhi)) or any(map(gt, blo, ahi)):
         return []
-    ov = ((A.flo[:, None, :] <= B.fhi[None, :, :] + m) &
-          (B.flo[None, :, :] <= A.fhi[:, None, :] + m)).all(axis=2)
-    ia, ib = np.nonzero(ov)
+    # the face pairs whose boxes meet, as a (3, B's faces, A's faces) test: A's faces along
+    # the last axis, contiguous (numpy's loops are slow on a short inner axis); nonzero
+    # goes through the transposed result in A's order, then B's, as through an (A, B) one
+    flo = np.ascontiguousarray(A.flo.T)[:, None, :]
+    fhi = np.ascontiguousarray((A.fhi + m).T)[:, None, :]
+    ov = ((flo <= (B.fhi + m).T[:, :, None]) & (B.flo.T[:, :, None] <= fhi)).all(axis=0)
+    ia, ib = np.nonzero(ov.T)
     if not len(ia):
         return []
     oa = np.asarray(A.owner)[ia]
     ob = np.asarray(B.owner)[ib]
     na, nb = ctx.N[oa], ctx.N[ob]
-    da, db = ctx.D[oa], ctx.D[ob]
-    u = np.cross(na, nb)
-    ln = np.linalg.norm(u, axis=1)
+    u = na.take(_NEXT, 1) * nb.take(_PREV, 1) - na.take(_PREV, 1) * nb.take(_NEXT, 1)  # np.cross
+    ln = np.sqrt((u * u).sum(axis=1))  # np.linalg.norm(u, axis=1), as it computes it
     keep = ln >= 1e-12
-    contacts = _find_contacts(ctx, A, B, ia, ib, oa, ob, keep) if not keep.all() else []
-    if not keep.any():
-        return []
-    ia, ib, oa, ob, na, nb, da, db, u, ln = (x[keep] for x in (ia, ib, oa, ob, na, nb, da, db, u, ln))
+    if not keep.all():
+        contacts = _find_contacts(ctx, A, B, ia, ib, oa, ob, keep)
+        if not keep.any():
+            return []
+        ia, ib, oa, ob, na, nb, u, ln = (x[keep] for x in (ia, ib, oa, ob, na, nb, u, ln))
+    else:
+        contacts = []
     u = u / ln[:, None]
-    # both sides' chords in one call: the faces of both padded to one width (more copies of
-    # the last vertex change no chord)
-    FA, FB = _padded(A)[ia], _padded(B)[ib]
-    cap = max(FA.shape[1], FB.shape[1])
+    da, db = ctx.D[oa], ctx.D[ob]
+    # both sides' chords in one call: the faces of both as one array of closed columns
     k = len(ia)
-    lo, hi = _chords(np.concatenate((_widened(FA, cap), _widened(FB, cap))), np.concatenate((nb, na)),
+    ids = _closed_columns([A.faces[i] for i in ia.tolist()] + [B.faces[j] for j in ib.tolist()])
+    lo, hi = _chords(np.concatenate((A.Va[ids[:, :k]], B.Va[ids[:, k:]]), axis=1), np.concatenate((nb, na)),
                      np.concatenate((db, da)), np.concatenate((u, u)), ctx.eps)
-    lo_a, hi_a, lo_b, hi_b = lo[:k], hi[:k], lo[k:], hi[k:]
-    t0 = np.maximum(lo_a, lo_b)
-    t1 = np.minimum(hi_a, hi_b)
-    hit = np.nonzero((t1 - t0 > m) & (lo_a <= hi_a) & (lo_b <= hi_b))[0]
+    t0 = np.maximum(lo[:k], lo[k:])
+    t1 = np.minimum(hi[:k], hi[k:])
+    # (a side that misses has lo = inf and hi = -inf: t1 - t0 = -inf there)
+    hit = np.flatnonzero(t1 - t0 > m)
     if not len(hit):
         return []  # (a contact needs the cuts along its boundary: none, no contact)
-    c = np.einsum("ij,ij->i", na[hit], nb[hit])
+    na, nb, da, db = na[hit], nb[hit], da[hit], db[hit]
+    c = np.einsum("ij,ij->i", na, nb)
     det = ln[hit] ** 2  # = 1 - c^2, without the cancellation for nearly parallel planes
-    x0 = (((da[hit] - db[hit] * c) / det)[:, None] * na[hit]
-          + ((db[hit] - da[hit] * c) / det)[:, None] * nb[hit])
+    x0 = ((da - db * c) / det)[:, None] * na + ((db - da * c) / det)[:, None] * nb
     # the cuts' points, as _Cut computes them one by one, for all at once
     uh, th0, th1 = u[hit], t0[hit], t1[hit]
     base = np.matmul(uh[:, None, :], x0[:, :, None])[:, 0, 0]  # u @ x0 row by row, as 1-D @
@@ -995,10 +1012,10 @@ class _Found:
             owner = (self.owner_arr[0][ix], self.owner_arr[1][ix])
             x0, ut, t0, t1 = self.x0_arr[ix], self.ut_arr[ix], self.t0_arr[ix], self.t1_arr[ix]
             mid, PA, PB = self._mid[ix], self._PA[ix], self._PB[ix]
-        out = _Cuts(_Cut.made(f, g, x, uu, s0, s1, m_, a_, b_, u_)
-                    for f, g, x, uu, s0, s1, m_, a_, b_, u_ in zip(
-                        face[0].tolist(), face[1].tolist(), x0, ut, t0.tolist(), t1.tolist(),
-                        mid.tolist(), PA.tolist(), PB.tolist(), ut.tolist()))
+        # (map and zip run in C: the rows' tuples from the columns' lists, no loop in Python
+        # but the cuts' own making)
+        out = _Cuts(map(_Cut.made, face[0].tolist(), face[1].tolist(), x0, ut, t0.tolist(), t1.tolist(),
+                        *(zip(*X.T.tolist()) for X in (mid, PA, PB, ut))))
         out.face_arr, out.owner_arr = face, owner
         out.owners = (owner[0].tolist(), owner[1].tolist()) if idx is not None else self.owners
         out.x0_arr, out.ut_arr, out.t0_arr, out.t1_arr = x0, ut, t0, t1

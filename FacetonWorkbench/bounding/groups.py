@@ -515,16 +515,18 @@ class _Unit:
         """Install a mesh; ``boxes`` (per-face lo, hi arrays), ``Va`` (``V`` as an array)
         and ``comp`` (the faces' connected components, as :attr:`comp` gives them) when
         the caller has them."""
-        self.V = V if (V and isinstance(V[0], tuple)) else [tuple(v) for v in V]
+        self.V = V if (V and isinstance(V[0], tuple)) else list(map(tuple, V))
         self.faces, self.owner, self.src = faces, owner, src
         if faces:
             Va = np.asarray(self.V, dtype=float) if Va is None else Va
             self.Va = Va
             if boxes is not None:
                 lo, hi = boxes
-            else:  # per face, over its vertices padded with its last one (min, max exact)
-                P = Va[_padded_ids(faces)]
-                lo, hi = P.min(axis=1), P.max(axis=1)
+            else:  # per face, over its vertices (min and max exact), in one reduceat
+                L = np.fromiter(map(len, faces), dtype=np.int64, count=len(faces))
+                P = Va[np.fromiter(chain.from_iterable(faces), dtype=np.int64, count=int(L.sum()))]
+                starts = np.cumsum(L) - L
+                lo, hi = np.minimum.reduceat(P, starts), np.maximum.reduceat(P, starts)
         else:
             self.Va = np.zeros((0, 3))
             lo = hi = np.zeros((0, 3))
@@ -604,9 +606,8 @@ def _edge_components(polys, nv0=None, origin=None) -> Optional[List[int]]:
                     es = sides[id(o)] = {(x, y) if x < y else (y, x) for x, y in zip(o, o[1:] + o[:1])}
                 if key not in es:
                     return None
-            j = first.get(key)
-            if j is None:
-                first[key] = k
+            j = first.setdefault(key, k)
+            if j == k:  # the edge's first polygon
                 continue
             while parent[j] != j:
                 j = parent[j]
@@ -615,13 +616,11 @@ def _edge_components(polys, nv0=None, origin=None) -> Optional[List[int]]:
                 r = parent[r]
             if j != r:
                 parent[max(j, r)] = min(j, r)
-    out = []
-    for k in range(len(parent)):
-        r = k
-        while parent[r] != r:
-            r = parent[r]
-        out.append(r)
-    return out
+    # a parent comes before its children (parent[k] <= k): in one pass in order, each
+    # polygon's parent already holds its root
+    for k, p in enumerate(parent):
+        parent[k] = parent[p]
+    return parent
 
 
 def _members(U: "_Unit") -> Dict[int, List[int]]:
@@ -661,9 +660,19 @@ def _components(n: int, i: np.ndarray, j: np.ndarray) -> np.ndarray:
             parent = pp
 
 
-def _unit_distance(a: _Unit, b: _Unit) -> float:
-    d = a.kp[:, None, :] - b.kp[None, :, :]
-    return float(np.sqrt(np.einsum("ijk,ijk->ij", d, d).min()))
+def _unit_distances(units: List[_Unit]) -> List[List[float]]:
+    """For each unit but the last, the distance between its kernel points and those of
+    each later unit (the nearest two), in order: one array per unit rather than per pair
+    (numpy's per-call cost), with each squared distance summed by einsum as for the two
+    units alone and the same min and sqrt (exact, and correctly rounded): the same bits."""
+    K = np.concatenate([u.kp for u in units])
+    first = np.cumsum([0] + [len(u.kp) for u in units])
+    out = []
+    for a in range(len(units) - 1):
+        d = units[a].kp[:, None, :] - K[None, first[a + 1]:, :]
+        near = np.einsum("ijk,ijk->ij", d, d).min(axis=0)
+        out.append(np.sqrt(np.minimum.reduceat(near, first[a + 1:-1] - first[a + 1])).tolist())
+    return out
 
 
 # ------------------------------------------------------------------------------------------
@@ -767,10 +776,9 @@ def _bound_node(ctx: _Context, g: Group) -> Mesh:
         mesh = only  # one child: its mesh is the group's mesh, unchanged
     else:
         pairs = []
-        for a in range(len(units)):
-            for b in range(a + 1, len(units)):
-                dq = int(round(_unit_distance(units[a], units[b]) / ctx.quantum))
-                pairs.append((dq, units[a].rank, units[b].rank, a, b))
+        for a, dist in enumerate(_unit_distances(units)):
+            for b, x in enumerate(dist, a + 1):
+                pairs.append((int(round(x / ctx.quantum)), units[a].rank, units[b].rank, a, b))
         pairs.sort()
         lines = []
         for _, _, _, a, b in pairs:
@@ -1768,12 +1776,11 @@ def _dropped(ctx: _Context, cuts, small: int, late) -> List[int]:
     if not late:
         return []
     code = ctx.plane_codes()
-    is_late = np.zeros(len(cuts), dtype=bool)
-    is_late[list(late)] = True
     # one key per (face, cutting plane's key); a late cut is kept with the face's others
-    # when a cut that is not late has its key
-    key = cuts.face_arr[small] * (int(code.max()) + 1) + code[cuts.owner_arr[1 - small]]
-    return np.flatnonzero(is_late & ~np.isin(key, key[~is_late])).tolist()
+    # when a cut that is not late has its key (sets: np.isin costs more on a pair's cuts)
+    key = (cuts.face_arr[small] * (int(code.max()) + 1) + code[cuts.owner_arr[1 - small]]).tolist()
+    kept = {x for k, x in enumerate(key) if k not in late}
+    return [k for k in sorted(late) if key[k] not in kept]
 
 
 def _seam_faces(U: _Unit, faces) -> bool:

@@ -167,7 +167,7 @@ import math
 import time
 from collections import defaultdict
 from contextlib import contextmanager
-from itertools import chain
+from itertools import accumulate, chain
 from operator import gt
 from dataclasses import dataclass, field
 from typing import Dict, List, Optional, Sequence
@@ -838,7 +838,7 @@ def _closed_columns(polys) -> np.ndarray:
     flat = np.fromiter(chain.from_iterable(polys), dtype=np.int64, count=int(L.sum()))
     row = np.arange(int(L.max()) + 1)
     row[-1] = 0
-    return flat[(np.cumsum(L) - L) + np.minimum(row[:, None], L - 1)]
+    return flat.take((np.cumsum(L) - L) + np.minimum(row[:, None], L - 1))
 
 
 def _chords(P: np.ndarray, n: np.ndarray, d: np.ndarray, u: np.ndarray, eps: float):
@@ -888,7 +888,7 @@ def _find_cuts(ctx: _Context, A: _Unit, B: _Unit):
         return []
     oa = np.asarray(A.owner)[ia]
     ob = np.asarray(B.owner)[ib]
-    na, nb = ctx.N[oa], ctx.N[ob]
+    na, nb = ctx.N.take(oa, 0), ctx.N.take(ob, 0)  # (rows by take: faster than [] on 2-D arrays)
     u = na.take(_NEXT, 1) * nb.take(_PREV, 1) - na.take(_PREV, 1) * nb.take(_NEXT, 1)  # np.cross
     ln = np.sqrt((u * u).sum(axis=1))  # np.linalg.norm(u, axis=1), as it computes it
     keep = ln >= 1e-12
@@ -904,20 +904,20 @@ def _find_cuts(ctx: _Context, A: _Unit, B: _Unit):
     # both sides' chords in one call: the faces of both as one array of closed columns
     k = len(ia)
     ids = _closed_columns([A.faces[i] for i in ia.tolist()] + [B.faces[j] for j in ib.tolist()])
-    lo, hi = _chords(np.concatenate((A.Va[ids[:, :k]], B.Va[ids[:, k:]]), axis=1), np.concatenate((nb, na)),
-                     np.concatenate((db, da)), np.concatenate((u, u)), ctx.eps)
+    P = np.concatenate((A.Va.take(ids[:, :k], 0), B.Va.take(ids[:, k:], 0)), axis=1)  # (take: faster than [])
+    lo, hi = _chords(P, np.concatenate((nb, na)), np.concatenate((db, da)), np.concatenate((u, u)), ctx.eps)
     t0 = np.maximum(lo[:k], lo[k:])
     t1 = np.minimum(hi[:k], hi[k:])
     # (a side that misses has lo = inf and hi = -inf: t1 - t0 = -inf there)
     hit = np.flatnonzero(t1 - t0 > m)
     if not len(hit):
         return []  # (a contact needs the cuts along its boundary: none, no contact)
-    na, nb, da, db = na[hit], nb[hit], da[hit], db[hit]
+    na, nb, da, db = na.take(hit, 0), nb.take(hit, 0), da[hit], db[hit]
     c = np.einsum("ij,ij->i", na, nb)
     det = ln[hit] ** 2  # = 1 - c^2, without the cancellation for nearly parallel planes
     x0 = ((da - db * c) / det)[:, None] * na + ((db - da * c) / det)[:, None] * nb
     # the cuts' points, as _Cut computes them one by one, for all at once
-    uh, th0, th1 = u[hit], t0[hit], t1[hit]
+    uh, th0, th1 = u.take(hit, 0), t0[hit], t1[hit]
     base = np.matmul(uh[:, None, :], x0[:, :, None])[:, 0, 0]  # u @ x0 row by row, as 1-D @
     mid = x0 + uh * (0.5 * (th0 + th1) - base)[:, None]
     PA = x0 + uh * (th0 - base)[:, None]
@@ -1633,9 +1633,9 @@ def _passive_faces(ctx: _Context, units, cuts):
     U, members = units[big], _members(units[big])
     roots = sorted(hits[big])
     fs = np.fromiter(chain.from_iterable(members[c] for c in roots), dtype=np.int64, count=sizes[big])
-    starts = np.cumsum([0] + [len(members[c]) for c in roots[:-1]])
-    lo = np.minimum.reduceat(U.flo[fs], starts, axis=0) - ctx.merge
-    hi = np.maximum.reduceat(U.fhi[fs], starts, axis=0) + ctx.merge
+    starts = list(accumulate((len(members[c]) for c in roots[:-1]), initial=0))
+    lo = np.minimum.reduceat(U.flo.take(fs, 0), starts, axis=0) - ctx.merge
+    hi = np.maximum.reduceat(U.fhi.take(fs, 0), starts, axis=0) + ctx.merge
     kp = np.asarray(units[1 - big].kp, dtype=float)
     inside = ((kp[None, :, :] >= lo[:, None, :]) & (kp[None, :, :] <= hi[:, None, :])).all(axis=2).any(axis=1)
     if inside.all() or not inside.any():
@@ -1643,16 +1643,16 @@ def _passive_faces(ctx: _Context, units, cuts):
     quiet = [c for c, x in zip(roots, inside.tolist()) if not x]
     if U.loose:
         # every faceton is a kernel: a passive component is kept when one of its facetons
-        # has all its faces there (its seed is there); mixed facetons: no shortcut
+        # has all its faces there (its seed is there); mixed facetons (faces in two
+        # passive components, or in one and in another touched one): no shortcut
         quiet_set = set(quiet)
-        where: Dict[int, set] = defaultdict(set)
+        where: Dict[int, int] = {}
         owner = U.owner
         for c in roots:
             w = c if c in quiet_set else -1
             for fi in members[c]:
-                where[owner[fi]].add(w)
-        if any(len(w) > 1 and (w - {-1}) for w in where.values()):
-            return None
+                if where.setdefault(owner[fi], w) != w:
+                    return None
     return big, set(chain.from_iterable(members[c] for c in quiet))
 
 

@@ -1018,8 +1018,8 @@ class _Found:
             ix = np.asarray(idx, dtype=np.int64)
             face = (self.face_arr[0][ix], self.face_arr[1][ix])
             owner = (self.owner_arr[0][ix], self.owner_arr[1][ix])
-            x0, ut, t0, t1 = self.x0_arr[ix], self.ut_arr[ix], self.t0_arr[ix], self.t1_arr[ix]
-            mid, PA, PB = self._mid[ix], self._PA[ix], self._PB[ix]
+            x0, ut, t0, t1 = self.x0_arr.take(ix, 0), self.ut_arr.take(ix, 0), self.t0_arr[ix], self.t1_arr[ix]
+            mid, PA, PB = (X.take(ix, 0) for X in (self._mid, self._PA, self._PB))  # (take: as in _find_cuts)
         # (map and zip run in C: the rows' tuples from the columns' lists, no loop in Python
         # but the cuts' own making)
         out = _Cuts(map(_Cut.made, face[0].tolist(), face[1].tolist(), x0, ut, t0.tolist(), t1.tolist(),

@@ -888,7 +888,8 @@ def _find_cuts(ctx: _Context, A: _Unit, B: _Unit):
         return []
     oa = np.asarray(A.owner)[ia]
     ob = np.asarray(B.owner)[ib]
-    na, nb = ctx.N.take(oa, 0), ctx.N.take(ob, 0)  # (rows by take: faster than [] on 2-D arrays)
+    # (rows by take, here and below: several times faster than [] on small 2-D arrays)
+    na, nb = ctx.N.take(oa, 0), ctx.N.take(ob, 0)
     u = na.take(_NEXT, 1) * nb.take(_PREV, 1) - na.take(_PREV, 1) * nb.take(_NEXT, 1)  # np.cross
     ln = np.sqrt((u * u).sum(axis=1))  # np.linalg.norm(u, axis=1), as it computes it
     keep = ln >= 1e-12
@@ -904,7 +905,7 @@ def _find_cuts(ctx: _Context, A: _Unit, B: _Unit):
     # both sides' chords in one call: the faces of both as one array of closed columns
     k = len(ia)
     ids = _closed_columns([A.faces[i] for i in ia.tolist()] + [B.faces[j] for j in ib.tolist()])
-    P = np.concatenate((A.Va.take(ids[:, :k], 0), B.Va.take(ids[:, k:], 0)), axis=1)  # (take: faster than [])
+    P = np.concatenate((A.Va.take(ids[:, :k], 0), B.Va.take(ids[:, k:], 0)), axis=1)
     lo, hi = _chords(P, np.concatenate((nb, na)), np.concatenate((db, da)), np.concatenate((u, u)), ctx.eps)
     t0 = np.maximum(lo[:k], lo[k:])
     t1 = np.minimum(hi[:k], hi[k:])
@@ -1018,8 +1019,10 @@ class _Found:
             ix = np.asarray(idx, dtype=np.int64)
             face = (self.face_arr[0][ix], self.face_arr[1][ix])
             owner = (self.owner_arr[0][ix], self.owner_arr[1][ix])
-            x0, ut, t0, t1 = self.x0_arr.take(ix, 0), self.ut_arr.take(ix, 0), self.t0_arr[ix], self.t1_arr[ix]
-            mid, PA, PB = (X.take(ix, 0) for X in (self._mid, self._PA, self._PB))  # (take: as in _find_cuts)
+            # (rows by take: faster than [], as in _find_cuts)
+            x0, ut, mid, PA, PB = (X.take(ix, 0)
+                                   for X in (self.x0_arr, self.ut_arr, self._mid, self._PA, self._PB))
+            t0, t1 = self.t0_arr[ix], self.t1_arr[ix]
         # (map and zip run in C: the rows' tuples from the columns' lists, no loop in Python
         # but the cuts' own making)
         out = _Cuts(map(_Cut.made, face[0].tolist(), face[1].tolist(), x0, ut, t0.tolist(), t1.tolist(),

@@ -2017,8 +2017,8 @@ class _Graph:
     """Adjacency of a unit's pieces, with barriers and intersection contacts (G5, G6, G8).
 
     ``adj[p]`` lists ``(q, barrier, midpoint, |midpoint - centroid p|, |centroid q -
-    midpoint|, midpoint in quanta)``: ``barrier`` is the tuple of intersections whose S holds
-    the shared edge (a cut edge, or a seam between two faces of one faceton), else None.
+    midpoint|)``: ``barrier`` is the tuple of intersections whose S holds the shared edge (a
+    cut edge, or a seam between two faces of one faceton), else None.
     ``touch[p]``: the intersections piece p touches (for arriving). ``comp[p]``: connected
     component over all edges (computed when asked).
 
@@ -2075,12 +2075,12 @@ class _Graph:
         cent = []
         for pi, pce in enumerate(pieces):
             ids, labs = pce[0], pce[1]
-            pts = [V[i] for i in ids]
             fpl = planes.get(pce[3])
             tp = []
             s0 = s1 = s2 = 0.0  # the centroid, summed in order from 0 as _centroid does
-            for a, b, lab, pa, pb in zip(ids, ids[1:] + ids[:1], labs, pts, pts[1:] + pts[:1]):
-                x0, x1, x2 = pa
+            # (an edge's far end pb is looked up only for the tests that need it)
+            for a, b, lab in zip(ids, ids[1:] + ids[:1], labs):
+                x0, x1, x2 = V[a]
                 s0 += x0
                 s1 += x1
                 s2 += x2
@@ -2096,8 +2096,10 @@ class _Graph:
                     if m is not None and m[0] is ks:  # the piece across the cut: the same tests
                         tp += m[1]
                         continue
+                    pb = V[b]
                 elif fpl:  # an original edge: the intersections of its face whose plane holds it
                     ks = []
+                    pb = V[b]
                     for n0, n1, n2, d, g in fpl:
                         # (summed as _build_arrays' einsum('ij,ij->i') sums 3 products:
                         # (x0 n0 + x2 n2) + x1 n1, checked bit for bit)
@@ -2133,40 +2135,43 @@ class _Graph:
         self.cent = cent  # per piece: centroid (x, y, z) (for the seeds)
         self.touch = touch
         # pieces sharing an edge: edges held by two pieces by key, then those held by more
-        # (every pair once, in edge order)
-        pairs = sorted((key, s) for key, s in shared.items() if len(s) == 2)
-        more = sorted(key for key, s in shared.items() if len(s) > 2)
-        for key in more:
+        # (every pair once, in edge order); (the keys are sorted alone: ints compare faster
+        # than (key, pieces) tuples)
+        pairs, more = [], []
+        for key in sorted(shared):
             s = shared[key]
+            if len(s) == 2:
+                pairs.append((key, s))
+            elif len(s) > 2:
+                more.append((key, s))
+        for key, s in more:
             pairs += [(key, (s[x], s[y])) for x in range(len(s)) for y in range(x + 1, len(s))]
         adj = self.adj
         owner = pc.U.owner
-        qu = ctx.quantum
+        po = [owner[pce[3]] for pce in pieces]  # per piece: its faceton
         sqrt = math.sqrt
         for key, (p, q) in pairs:
             if p == q:
                 continue
-            pa, pb = V[key // nv], V[key % nv]
-            fp, fq = pieces[p][3], pieces[q][3]
             bar = None
-            if fp == fq or owner[fp] == owner[fq]:
-                bs = barriers.get(key)
-                if bs:
-                    bar = tuple(sorted(bs))
+            bs = barriers.get(key)
+            if bs and po[p] == po[q]:  # (one faceton: the same face or a seam)
+                bar = tuple(sorted(bs))
             # the flood's steps, computed once: centroid -> edge midpoint on either side
-            # (as _norm(_sub(.)) computes them) and the midpoint in quanta (the front's
-            # tie key); midpoints stay lists: the flood only compares them
-            m0, m1, m2 = 0.5 * (pa[0] + pb[0]), 0.5 * (pa[1] + pb[1]), 0.5 * (pa[2] + pb[2])
+            # (as _norm(_sub(.)) computes them); midpoints stay lists: the flood only
+            # compares them
+            a0, a1, a2 = V[key // nv]
+            b0, b1, b2 = V[key % nv]
+            m0, m1, m2 = 0.5 * (a0 + b0), 0.5 * (a1 + b1), 0.5 * (a2 + b2)
             mid = [m0, m1, m2]
-            m = [round(m0 / qu), round(m1 / qu), round(m2 / qu)]
-            c = cent[p]
-            d0, d1, d2 = m0 - c[0], m1 - c[1], m2 - c[2]
+            c0, c1, c2 = cent[p]
+            d0, d1, d2 = m0 - c0, m1 - c1, m2 - c2
             w1 = sqrt(d0 * d0 + d1 * d1 + d2 * d2)
-            c = cent[q]
-            d0, d1, d2 = m0 - c[0], m1 - c[1], m2 - c[2]
+            c0, c1, c2 = cent[q]
+            d0, d1, d2 = m0 - c0, m1 - c1, m2 - c2
             w2 = sqrt(d0 * d0 + d1 * d1 + d2 * d2)
-            adj[p].append((q, bar, mid, w1, w2, m))
-            adj[q].append((p, bar, mid, w2, w1, m))
+            adj[p].append((q, bar, mid, w1, w2))
+            adj[q].append((p, bar, mid, w2, w1))
 
     def _build_arrays(self, ctx: _Context, pc: _Pieces):
         """The graph with array operations, for large units (plain loops cost more there)."""
@@ -2346,20 +2351,19 @@ class _Graph:
         a, b = np.minimum(ea[ex], eb[ex]), np.maximum(ea[ex], eb[ex])
         M = 0.5 * (Vn[a] + Vn[b])
         # the flood's steps, computed once: centroid -> edge midpoint on either side (as
-        # _norm(_sub(.)) computes them) and the midpoint in quanta (the front's tie key)
+        # _norm(_sub(.)) computes them)
         dP, dQ = M - C[p], M - C[q]
         wp = np.sqrt(dP[:, 0] * dP[:, 0] + dP[:, 1] * dP[:, 1] + dP[:, 2] * dP[:, 2]).tolist()
         wq = np.sqrt(dQ[:, 0] * dQ[:, 0] + dQ[:, 1] * dQ[:, 1] + dQ[:, 2] * dQ[:, 2]).tolist()
-        mq = np.rint(M / ctx.quantum).astype(np.int64).tolist()
         bar_of: Dict[int, Optional[tuple]] = {}
         for key, s in barriers.items():
             bar_of[key] = tuple(sorted(s)) or None
         # (midpoints stay lists: the flood only compares them, as tuples would compare)
-        for key, pp, qq, sm, mid, w1, w2, m in zip(ekey[ex].tolist(), p.tolist(), q.tolist(), same.tolist(),
-                                                    M.tolist(), wp, wq, mq):
+        for key, pp, qq, sm, mid, w1, w2 in zip(ekey[ex].tolist(), p.tolist(), q.tolist(), same.tolist(),
+                                                 M.tolist(), wp, wq):
             bar = bar_of.get(key) if sm else None
-            adj[pp].append((qq, bar, mid, w1, w2, m))
-            adj[qq].append((pp, bar, mid, w2, w1, m))
+            adj[pp].append((qq, bar, mid, w1, w2))
+            adj[qq].append((pp, bar, mid, w2, w1))
 
     def centroid(self, pi):
         """The centroid of piece ``pi`` (the same bits as _centroid gives)."""
@@ -2513,14 +2517,17 @@ def _flood(ctx: _Context, units, sides, graphs, cuts, seeds=None) -> bool:
                 if watch and not watch.isdisjoint(tp):
                     raise _Passive  # arrived at a passive intersection of the other unit
             # adj entries: neighbour, barrier, edge midpoint, centroid -> midpoint,
-            # midpoint -> neighbour's centroid, midpoint in quanta
-            for qj, bar, mid, w1, w2, mq in adj[pi]:
+            # midpoint -> neighbour's centroid
+            for qj, bar, mid, w1, w2 in adj[pi]:
                 if reached[qj]:
                     continue
                 dm = d + w1
                 if bar is None:
                     push(heap, (dm + w2, qj))
                 else:
+                    # the front's key: distance, then midpoint, in quanta (computed here,
+                    # for the few edges that become fronts, not for every edge of the graph)
+                    mq = [round(mid[0] / q), round(mid[1] / q), round(mid[2] / q)]
                     push(fronts, ((round(dm / q), mq, rank, u, qj), qj, bar, dm, mid, w2))
 
     try:

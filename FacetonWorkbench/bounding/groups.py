@@ -2071,6 +2071,7 @@ class _Graph:
                     planes[key // no] = [pl]
                 else:
                     fl.append(pl)
+            seg = [c.ut + (c.t0, c.t1) for c in cuts]  # per cut: S's direction and span on it
         met: Dict[int, tuple] = {}  # edge key -> (the cuts it was tested with, those it overlaps)
         cent = []
         for pi, pce in enumerate(pieces):
@@ -2096,15 +2097,15 @@ class _Graph:
                     if m is not None and m[0] is ks:  # the piece across the cut: the same tests
                         tp += m[1]
                         continue
-                    pb = V[b]
+                    y0, y1, y2 = V[b]
                 elif fpl:  # an original edge: the intersections of its face whose plane holds it
                     ks = []
-                    pb = V[b]
+                    y0, y1, y2 = V[b]
                     for n0, n1, n2, d, g in fpl:
                         # (summed as _build_arrays' einsum('ij,ij->i') sums 3 products:
                         # (x0 n0 + x2 n2) + x1 n1, checked bit for bit)
                         if abs(x0 * n0 + x2 * n2 + x1 * n1 - d) <= merge and \
-                                abs(pb[0] * n0 + pb[2] * n2 + pb[1] * n1 - d) <= merge:
+                                abs(y0 * n0 + y2 * n2 + y1 * n1 - d) <= merge:
                             ks += g
                     if not ks:
                         continue
@@ -2112,12 +2113,11 @@ class _Graph:
                     continue
                 over = []
                 for k in ks:  # overlap with S_k beyond merge: a contact; within S_k: a barrier
-                    c = cuts[k]
-                    u0, u1, u2 = c.ut
-                    ta = x0 * u0 + x1 * u1 + x2 * u2
-                    tb = pb[0] * u0 + pb[1] * u1 + pb[2] * u2
-                    lo, hi = (ta, tb) if ta < tb else (tb, ta)
-                    t0, t1 = c.t0, c.t1
+                    u0, u1, u2, t0, t1 = seg[k]  # the edge's span [lo, hi] on S's line
+                    lo = x0 * u0 + x1 * u1 + x2 * u2
+                    hi = y0 * u0 + y1 * u1 + y2 * u2
+                    if hi < lo:
+                        lo, hi = hi, lo
                     if (hi if hi < t1 else t1) - (lo if lo > t0 else t0) > merge:
                         over.append(k)
                         if lo >= t0 - merge and hi <= t1 + merge:

@@ -1789,14 +1789,16 @@ def _late_meet_kept(ctx: _Context, pc: "_Pieces", gr: "_Graph", dropped) -> bool
         return False
     merge = ctx.merge
     reached, pieces, V = gr.reached, pc.pieces, pc.V
-    Nt, D = ctx.Nt, ctx.D
+    Nt, D = ctx.Nt, ctx.plane_keys()[2]  # (D as floats)
+    kept: Dict[int, list] = {}  # face -> the points of its kept pieces (once: ~20 cuts per face)
     for fi, o in dropped:
+        polys = kept.get(fi)
+        if polys is None:
+            polys = kept[fi] = [[V[i] for i in pieces[pi][0]] for pi in pc.by_face[fi] if reached[pi]]
         n0, n1, n2 = Nt[o]
-        d = float(D[o])
-        for pi in pc.by_face[fi]:
-            if not reached[pi]:
-                continue
-            s = [V[i][0] * n0 + V[i][1] * n1 + V[i][2] * n2 - d for i in pieces[pi][0]]
+        d = D[o]
+        for pts in polys:
+            s = [x0 * n0 + x1 * n1 + x2 * n2 - d for x0, x1, x2 in pts]
             if min(s) <= merge and max(s) >= -merge:
                 return True
     return False
@@ -2390,19 +2392,30 @@ class _Graph:
         return self._comp
 
 
-def _point_poly_dist(p, pts, n, inward=None) -> float:
+def _point_poly_dist(p, pts, n, c=None) -> float:
     """Distance from ``p`` to the convex polygon ``pts`` (in the plane with normal ``n``);
-    ``inward``: the polygon's :func:`_inward` when the caller has it."""
+    ``c``: the polygon's centroid (:func:`_centroid`) when the caller has it."""
     h = _dot(_sub(p, pts[0]), n)
-    q = (p[0] - n[0] * h, p[1] - n[1] * h, p[2] - n[2] * h)
-    if inward is None:
-        inward = _inward(pts, n)
-    q0, q1, q2 = q
-    for a, w in inward:  # inside every edge's half-plane: the distance to the plane
-        if not w[0] * (q0 - a[0]) + w[1] * (q1 - a[1]) + w[2] * (q2 - a[2]) >= 0:
+    q0, q1, q2 = p[0] - n[0] * h, p[1] - n[1] * h, p[2] - n[2] * h
+    c0, c1, c2 = _centroid(pts) if c is None else c
+    n0, n1, n2 = n
+    # inside every edge's half-plane: the distance to the plane. (Each edge's inward normal
+    # is :func:`_inward`'s, made and tested edge by edge with no list: the same arithmetic,
+    # and an edge the point lies outside of ends the test.)
+    for a, b in zip(pts, pts[1:] + pts[:1]):
+        a0, a1, a2 = a
+        e0, e1, e2 = b[0] - a0, b[1] - a1, b[2] - a2
+        w0, w1, w2 = n1 * e2 - n2 * e1, n2 * e0 - n0 * e2, n0 * e1 - n1 * e0  # n x (b - a)
+        ln = math.sqrt(w0 * w0 + w1 * w1 + w2 * w2)
+        if ln == 0.0:
+            continue
+        if w0 * (c0 - a0) + w1 * (c1 - a1) + w2 * (c2 - a2) < 0:
+            ln = -ln
+        if not (w0 / ln) * (q0 - a0) + (w1 / ln) * (q1 - a1) + (w2 / ln) * (q2 - a2) >= 0:
             break
     else:
         return abs(h)
+    q = (q0, q1, q2)
     best = math.inf
     m = len(pts)
     for k in range(m):
@@ -2428,7 +2441,7 @@ def _seeds(ctx: _Context, U: _Unit, pc: _Pieces, gr: _Graph):
     def dist(p, pi, n):
         # (the inward normals are computed here and not kept: later splits ask for few of
         # these polygons, 8 of 140 in the benchmark)
-        return _point_poly_dist(p, [V[i] for i in pc.pieces[pi][0]], n)
+        return _point_poly_dist(p, [V[i] for i in pc.pieces[pi][0]], n, gr.centroid(pi))
 
     def piece_of(f, cand):
         """The piece holding the faceton's point, else the nearest one (ties: lowest index)."""

@@ -2018,9 +2018,9 @@ _GRAPH_LOOPS_MAX = 100
 class _Graph:
     """Adjacency of a unit's pieces, with barriers and intersection contacts (G5, G6, G8).
 
-    ``adj[p]`` lists ``(q, barrier, midpoint, |midpoint - centroid p|, |centroid q -
-    midpoint|)``: ``barrier`` is the tuple of intersections whose S holds the shared edge (a
-    cut edge, or a seam between two faces of one faceton), else None.
+    ``adj[p]`` lists ``(q, barrier, midpoint)`` (of the shared edge): ``barrier`` is the
+    tuple of intersections whose S holds the shared edge (a cut edge, or a seam between two
+    faces of one faceton), else None. ``cent[p]``: the centroid of piece p.
     ``touch[p]``: the intersections piece p touches (for arriving). ``comp[p]``: connected
     component over all edges (computed when asked).
 
@@ -2134,7 +2134,7 @@ class _Graph:
             cent.append((s0 / m, s1 / m, s2 / m))
             if tp:
                 touch[pi] = sorted(set(tp))
-        self.cent = cent  # per piece: centroid (x, y, z) (for the seeds)
+        self.cent = cent  # per piece: centroid (x, y, z) (for the seeds and the flood)
         self.touch = touch
         # pieces sharing an edge: edges held by two pieces by key, then those held by more
         # (every pair once, in edge order); (the keys are sorted alone: ints compare faster
@@ -2151,7 +2151,6 @@ class _Graph:
         adj = self.adj
         owner = pc.U.owner
         po = [owner[pce[3]] for pce in pieces]  # per piece: its faceton
-        sqrt = math.sqrt
         for key, (p, q) in pairs:
             if p == q:
                 continue
@@ -2159,21 +2158,11 @@ class _Graph:
             bs = barriers.get(key)
             if bs and po[p] == po[q]:  # (one faceton: the same face or a seam)
                 bar = tuple(sorted(bs))
-            # the flood's steps, computed once: centroid -> edge midpoint on either side
-            # (as _norm(_sub(.)) computes them); midpoints stay lists: the flood only
-            # compares them
-            a0, a1, a2 = V[key // nv]
-            b0, b1, b2 = V[key % nv]
-            m0, m1, m2 = 0.5 * (a0 + b0), 0.5 * (a1 + b1), 0.5 * (a2 + b2)
-            mid = [m0, m1, m2]
-            c0, c1, c2 = cent[p]
-            d0, d1, d2 = m0 - c0, m1 - c1, m2 - c2
-            w1 = sqrt(d0 * d0 + d1 * d1 + d2 * d2)
-            c0, c1, c2 = cent[q]
-            d0, d1, d2 = m0 - c0, m1 - c1, m2 - c2
-            w2 = sqrt(d0 * d0 + d1 * d1 + d2 * d2)
-            adj[p].append((q, bar, mid, w1, w2))
-            adj[q].append((p, bar, mid, w2, w1))
+            # (midpoints stay lists: the flood only compares them)
+            pa, pb = V[key // nv], V[key % nv]
+            mid = [0.5 * (pa[0] + pb[0]), 0.5 * (pa[1] + pb[1]), 0.5 * (pa[2] + pb[2])]
+            adj[p].append((q, bar, mid))
+            adj[q].append((p, bar, mid))
 
     def _build_arrays(self, ctx: _Context, pc: _Pieces):
         """The graph with array operations, for large units (plain loops cost more there)."""
@@ -2233,7 +2222,8 @@ class _Graph:
         else:
             acc = np.zeros((0, 3))
         C = acc / L[:, None]
-        self.cent = [tuple(c) for c in C.tolist()]  # per piece: centroid (x, y, z) (for the seeds)
+        # per piece: centroid (x, y, z) (for the seeds and the flood)
+        self.cent = [tuple(c) for c in C.tolist()]
         if cuts:
             UT, T0, T1 = cuts.ut_arr, cuts.t0_arr, cuts.t1_arr
 
@@ -2352,20 +2342,14 @@ class _Graph:
         same = (fp == fq) | (owner[fp] == owner[fq])
         a, b = np.minimum(ea[ex], eb[ex]), np.maximum(ea[ex], eb[ex])
         M = 0.5 * (Vn[a] + Vn[b])
-        # the flood's steps, computed once: centroid -> edge midpoint on either side (as
-        # _norm(_sub(.)) computes them)
-        dP, dQ = M - C[p], M - C[q]
-        wp = np.sqrt(dP[:, 0] * dP[:, 0] + dP[:, 1] * dP[:, 1] + dP[:, 2] * dP[:, 2]).tolist()
-        wq = np.sqrt(dQ[:, 0] * dQ[:, 0] + dQ[:, 1] * dQ[:, 1] + dQ[:, 2] * dQ[:, 2]).tolist()
         bar_of: Dict[int, Optional[tuple]] = {}
         for key, s in barriers.items():
             bar_of[key] = tuple(sorted(s)) or None
         # (midpoints stay lists: the flood only compares them, as tuples would compare)
-        for key, pp, qq, sm, mid, w1, w2 in zip(ekey[ex].tolist(), p.tolist(), q.tolist(), same.tolist(),
-                                                 M.tolist(), wp, wq):
+        for key, pp, qq, sm, mid in zip(ekey[ex].tolist(), p.tolist(), q.tolist(), same.tolist(), M.tolist()):
             bar = bar_of.get(key) if sm else None
-            adj[pp].append((qq, bar, mid, w1, w2))
-            adj[qq].append((pp, bar, mid, w2, w1))
+            adj[pp].append((qq, bar, mid))
+            adj[qq].append((pp, bar, mid))
 
     def centroid(self, pi):
         """The centroid of piece ``pi`` (the same bits as _centroid gives)."""
@@ -2513,11 +2497,12 @@ def _flood(ctx: _Context, units, sides, graphs, cuts, seeds=None) -> bool:
         gr = graphs[u]
         heap = list(starts)
         heapq.heapify(heap)
-        reached, adj, touch, dist = gr.reached, gr.adj, gr.touch, gr.dist
+        reached, adj, touch, dist, cent = gr.reached, gr.adj, gr.touch, gr.dist, gr.cent
         got = arrived[u]
         rank = units[u].rank
         watch = graphs[1 - u].passive_cuts
         pop, push = heapq.heappop, heapq.heappush
+        sqrt = math.sqrt
         while heap:
             d, pi = pop(heap)
             if reached[pi]:
@@ -2529,12 +2514,18 @@ def _flood(ctx: _Context, units, sides, graphs, cuts, seeds=None) -> bool:
                 got.update(tp)
                 if watch and not watch.isdisjoint(tp):
                     raise _Passive  # arrived at a passive intersection of the other unit
-            # adj entries: neighbour, barrier, edge midpoint, centroid -> midpoint,
-            # midpoint -> neighbour's centroid
-            for qj, bar, mid, w1, w2 in adj[pi]:
+            c0, c1, c2 = cent[pi]
+            for qj, bar, mid in adj[pi]:  # neighbour, barrier, midpoint of the shared edge
                 if reached[qj]:
                     continue
-                dm = d + w1
+                # the steps centroid -> midpoint -> neighbour's centroid (as _norm(_sub(.))
+                # computes them), made here for the edges the flood takes (~60 % of them)
+                m0, m1, m2 = mid
+                d0, d1, d2 = m0 - c0, m1 - c1, m2 - c2
+                dm = d + sqrt(d0 * d0 + d1 * d1 + d2 * d2)
+                e0, e1, e2 = cent[qj]
+                d0, d1, d2 = m0 - e0, m1 - e1, m2 - e2
+                w2 = sqrt(d0 * d0 + d1 * d1 + d2 * d2)
                 if bar is None:
                     push(heap, (dm + w2, qj))
                 else:

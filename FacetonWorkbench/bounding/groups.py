@@ -2081,7 +2081,7 @@ class _Graph:
             fpl = planes.get(pce[3])
             tp = []
             s0 = s1 = s2 = 0.0  # the centroid, summed in order from 0 as _centroid does
-            # (an edge's far end pb is looked up only for the tests that need it)
+            # (an edge's far end is looked up only for the tests that need it)
             for a, b, lab in zip(ids, ids[1:] + ids[:1], labs):
                 x0, x1, x2 = V[a]
                 s0 += x0

@@ -2,8 +2,8 @@
 
 A unit's graph is built with plain loops up to ``_GRAPH_LOOPS_MAX`` pieces and with array
 operations above (G5, G6, G8): both must give the same adjacency (neighbour, barrier,
-midpoint, step lengths, midpoint in quanta, in the same order), the same contacts per
-piece, the same centroids, bit for bit, and so the same components. Every graph made while
+midpoint, in the same order), the same contacts per piece, the same centroids (the flood's
+steps are measured from them), bit for bit, and so the same components. Every graph made while
 bounding random trees and the benchmark scene is built both ways and compared.
 """
 

@@ -1816,14 +1816,16 @@ def _late_meet_kept(ctx: _Context, pc: "_Pieces", gr: "_Graph", dropped) -> bool
         return False
     merge = ctx.merge
     reached, pieces, V = gr.reached, pc.pieces, pc.V
-    Nt, D = ctx.Nt, ctx.D
+    Nt, D = ctx.Nt, ctx.plane_keys()[2]  # (D as floats)
+    kept: Dict[int, list] = {}  # face -> the points of its kept pieces (once: ~20 cuts per face)
     for fi, o in dropped:
+        polys = kept.get(fi)
+        if polys is None:
+            polys = kept[fi] = [[V[i] for i in pieces[pi][0]] for pi in pc.by_face[fi] if reached[pi]]
         n0, n1, n2 = Nt[o]
-        d = float(D[o])
-        for pi in pc.by_face[fi]:
-            if not reached[pi]:
-                continue
-            s = [V[i][0] * n0 + V[i][1] * n1 + V[i][2] * n2 - d for i in pieces[pi][0]]
+        d = D[o]
+        for pts in polys:
+            s = [x0 * n0 + x1 * n1 + x2 * n2 - d for x0, x1, x2 in pts]
             if min(s) <= merge and max(s) >= -merge:
                 return True
     return False
@@ -2043,9 +2045,9 @@ _GRAPH_LOOPS_MAX = 100
 class _Graph:
     """Adjacency of a unit's pieces, with barriers and intersection contacts (G5, G6, G8).
 
-    ``adj[p]`` lists ``(q, barrier, midpoint, |midpoint - centroid p|, |centroid q -
-    midpoint|, midpoint in quanta)``: ``barrier`` is the tuple of intersections whose S holds
-    the shared edge (a cut edge, or a seam between two faces of one faceton), else None.
+    ``adj[p]`` lists ``(q, barrier, midpoint)`` (of the shared edge): ``barrier`` is the
+    tuple of intersections whose S holds the shared edge (a cut edge, or a seam between two
+    faces of one faceton), else None. ``cent[p]``: the centroid of piece p.
     ``touch[p]``: the intersections piece p touches (for arriving). ``comp[p]``: connected
     component over all edges (computed when asked).
 
@@ -2098,16 +2100,17 @@ class _Graph:
                     planes[key // no] = [pl]
                 else:
                     fl.append(pl)
+            seg = [c.ut + (c.t0, c.t1) for c in cuts]  # per cut: S's direction and span on it
         met: Dict[int, tuple] = {}  # edge key -> (the cuts it was tested with, those it overlaps)
         cent = []
         for pi, pce in enumerate(pieces):
             ids, labs = pce[0], pce[1]
-            pts = [V[i] for i in ids]
             fpl = planes.get(pce[3])
             tp = []
             s0 = s1 = s2 = 0.0  # the centroid, summed in order from 0 as _centroid does
-            for a, b, lab, pa, pb in zip(ids, ids[1:] + ids[:1], labs, pts, pts[1:] + pts[:1]):
-                x0, x1, x2 = pa
+            # (an edge's far end is looked up only for the tests that need it)
+            for a, b, lab in zip(ids, ids[1:] + ids[:1], labs):
+                x0, x1, x2 = V[a]
                 s0 += x0
                 s1 += x1
                 s2 += x2
@@ -2123,13 +2126,15 @@ class _Graph:
                     if m is not None and m[0] is ks:  # the piece across the cut: the same tests
                         tp += m[1]
                         continue
+                    y0, y1, y2 = V[b]
                 elif fpl:  # an original edge: the intersections of its face whose plane holds it
                     ks = []
+                    y0, y1, y2 = V[b]
                     for n0, n1, n2, d, g in fpl:
                         # (summed as _build_arrays' einsum('ij,ij->i') sums 3 products:
                         # (x0 n0 + x2 n2) + x1 n1, checked bit for bit)
                         if abs(x0 * n0 + x2 * n2 + x1 * n1 - d) <= merge and \
-                                abs(pb[0] * n0 + pb[2] * n2 + pb[1] * n1 - d) <= merge:
+                                abs(y0 * n0 + y2 * n2 + y1 * n1 - d) <= merge:
                             ks += g
                     if not ks:
                         continue
@@ -2137,12 +2142,11 @@ class _Graph:
                     continue
                 over = []
                 for k in ks:  # overlap with S_k beyond merge: a contact; within S_k: a barrier
-                    c = cuts[k]
-                    u0, u1, u2 = c.ut
-                    ta = x0 * u0 + x1 * u1 + x2 * u2
-                    tb = pb[0] * u0 + pb[1] * u1 + pb[2] * u2
-                    lo, hi = (ta, tb) if ta < tb else (tb, ta)
-                    t0, t1 = c.t0, c.t1
+                    u0, u1, u2, t0, t1 = seg[k]  # the edge's span [lo, hi] on S's line
+                    lo = x0 * u0 + x1 * u1 + x2 * u2
+                    hi = y0 * u0 + y1 * u1 + y2 * u2
+                    if hi < lo:
+                        lo, hi = hi, lo
                     if (hi if hi < t1 else t1) - (lo if lo > t0 else t0) > merge:
                         over.append(k)
                         if lo >= t0 - merge and hi <= t1 + merge:
@@ -2157,43 +2161,35 @@ class _Graph:
             cent.append((s0 / m, s1 / m, s2 / m))
             if tp:
                 touch[pi] = sorted(set(tp))
-        self.cent = cent  # per piece: centroid (x, y, z) (for the seeds)
+        self.cent = cent  # per piece: centroid (x, y, z) (for the seeds and the flood)
         self.touch = touch
         # pieces sharing an edge: edges held by two pieces by key, then those held by more
-        # (every pair once, in edge order)
-        pairs = sorted((key, s) for key, s in shared.items() if len(s) == 2)
-        more = sorted(key for key, s in shared.items() if len(s) > 2)
-        for key in more:
+        # (every pair once, in edge order); (the keys are sorted alone: ints compare faster
+        # than (key, pieces) tuples)
+        pairs, more = [], []
+        for key in sorted(shared):
             s = shared[key]
+            if len(s) == 2:
+                pairs.append((key, s))
+            elif len(s) > 2:
+                more.append((key, s))
+        for key, s in more:
             pairs += [(key, (s[x], s[y])) for x in range(len(s)) for y in range(x + 1, len(s))]
         adj = self.adj
         owner = pc.U.owner
-        qu = ctx.quantum
-        sqrt = math.sqrt
+        po = [owner[pce[3]] for pce in pieces]  # per piece: its faceton
         for key, (p, q) in pairs:
             if p == q:
                 continue
-            pa, pb = V[key // nv], V[key % nv]
-            fp, fq = pieces[p][3], pieces[q][3]
             bar = None
-            if fp == fq or owner[fp] == owner[fq]:
-                bs = barriers.get(key)
-                if bs:
-                    bar = tuple(sorted(bs))
-            # the flood's steps, computed once: centroid -> edge midpoint on either side
-            # (as _norm(_sub(.)) computes them) and the midpoint in quanta (the front's
-            # tie key); midpoints stay lists: the flood only compares them
-            m0, m1, m2 = 0.5 * (pa[0] + pb[0]), 0.5 * (pa[1] + pb[1]), 0.5 * (pa[2] + pb[2])
-            mid = [m0, m1, m2]
-            m = [round(m0 / qu), round(m1 / qu), round(m2 / qu)]
-            c = cent[p]
-            d0, d1, d2 = m0 - c[0], m1 - c[1], m2 - c[2]
-            w1 = sqrt(d0 * d0 + d1 * d1 + d2 * d2)
-            c = cent[q]
-            d0, d1, d2 = m0 - c[0], m1 - c[1], m2 - c[2]
-            w2 = sqrt(d0 * d0 + d1 * d1 + d2 * d2)
-            adj[p].append((q, bar, mid, w1, w2, m))
-            adj[q].append((p, bar, mid, w2, w1, m))
+            bs = barriers.get(key)
+            if bs and po[p] == po[q]:  # (one faceton: the same face or a seam)
+                bar = tuple(sorted(bs))
+            # (midpoints stay lists: the flood only compares them)
+            pa, pb = V[key // nv], V[key % nv]
+            mid = [0.5 * (pa[0] + pb[0]), 0.5 * (pa[1] + pb[1]), 0.5 * (pa[2] + pb[2])]
+            adj[p].append((q, bar, mid))
+            adj[q].append((p, bar, mid))
 
     def _build_arrays(self, ctx: _Context, pc: _Pieces):
         """The graph with array operations, for large units (plain loops cost more there)."""
@@ -2253,7 +2249,8 @@ class _Graph:
         else:
             acc = np.zeros((0, 3))
         C = acc / L[:, None]
-        self.cent = [tuple(c) for c in C.tolist()]  # per piece: centroid (x, y, z) (for the seeds)
+        # per piece: centroid (x, y, z) (for the seeds and the flood)
+        self.cent = [tuple(c) for c in C.tolist()]
         if cuts:
             UT, T0, T1 = cuts.ut_arr, cuts.t0_arr, cuts.t1_arr
 
@@ -2372,21 +2369,14 @@ class _Graph:
         same = (fp == fq) | (owner[fp] == owner[fq])
         a, b = np.minimum(ea[ex], eb[ex]), np.maximum(ea[ex], eb[ex])
         M = 0.5 * (Vn[a] + Vn[b])
-        # the flood's steps, computed once: centroid -> edge midpoint on either side (as
-        # _norm(_sub(.)) computes them) and the midpoint in quanta (the front's tie key)
-        dP, dQ = M - C[p], M - C[q]
-        wp = np.sqrt(dP[:, 0] * dP[:, 0] + dP[:, 1] * dP[:, 1] + dP[:, 2] * dP[:, 2]).tolist()
-        wq = np.sqrt(dQ[:, 0] * dQ[:, 0] + dQ[:, 1] * dQ[:, 1] + dQ[:, 2] * dQ[:, 2]).tolist()
-        mq = np.rint(M / ctx.quantum).astype(np.int64).tolist()
         bar_of: Dict[int, Optional[tuple]] = {}
         for key, s in barriers.items():
             bar_of[key] = tuple(sorted(s)) or None
         # (midpoints stay lists: the flood only compares them, as tuples would compare)
-        for key, pp, qq, sm, mid, w1, w2, m in zip(ekey[ex].tolist(), p.tolist(), q.tolist(), same.tolist(),
-                                                    M.tolist(), wp, wq, mq):
+        for key, pp, qq, sm, mid in zip(ekey[ex].tolist(), p.tolist(), q.tolist(), same.tolist(), M.tolist()):
             bar = bar_of.get(key) if sm else None
-            adj[pp].append((qq, bar, mid, w1, w2, m))
-            adj[qq].append((pp, bar, mid, w2, w1, m))
+            adj[pp].append((qq, bar, mid))
+            adj[qq].append((pp, bar, mid))
 
     def centroid(self, pi):
         """The centroid of piece ``pi`` (the same bits as _centroid gives)."""
@@ -2413,19 +2403,30 @@ class _Graph:
         return self._comp
 
 
-def _point_poly_dist(p, pts, n, inward=None) -> float:
+def _point_poly_dist(p, pts, n, c=None) -> float:
     """Distance from ``p`` to the convex polygon ``pts`` (in the plane with normal ``n``);
-    ``inward``: the polygon's :func:`_inward` when the caller has it."""
+    ``c``: the polygon's centroid (:func:`_centroid`) when the caller has it."""
     h = _dot(_sub(p, pts[0]), n)
-    q = (p[0] - n[0] * h, p[1] - n[1] * h, p[2] - n[2] * h)
-    if inward is None:
-        inward = _inward(pts, n)
-    q0, q1, q2 = q
-    for a, w in inward:  # inside every edge's half-plane: the distance to the plane
-        if not w[0] * (q0 - a[0]) + w[1] * (q1 - a[1]) + w[2] * (q2 - a[2]) >= 0:
+    q0, q1, q2 = p[0] - n[0] * h, p[1] - n[1] * h, p[2] - n[2] * h
+    c0, c1, c2 = _centroid(pts) if c is None else c
+    n0, n1, n2 = n
+    # inside every edge's half-plane: the distance to the plane. (Each edge's inward normal
+    # is :func:`_inward`'s, made and tested edge by edge with no list: the same arithmetic,
+    # and an edge the point lies outside of ends the test.)
+    for a, b in zip(pts, pts[1:] + pts[:1]):
+        a0, a1, a2 = a
+        e0, e1, e2 = b[0] - a0, b[1] - a1, b[2] - a2
+        w0, w1, w2 = n1 * e2 - n2 * e1, n2 * e0 - n0 * e2, n0 * e1 - n1 * e0  # n x (b - a)
+        ln = math.sqrt(w0 * w0 + w1 * w1 + w2 * w2)
+        if ln == 0.0:
+            continue
+        if w0 * (c0 - a0) + w1 * (c1 - a1) + w2 * (c2 - a2) < 0:
+            ln = -ln
+        if not (w0 / ln) * (q0 - a0) + (w1 / ln) * (q1 - a1) + (w2 / ln) * (q2 - a2) >= 0:
             break
     else:
         return abs(h)
+    q = (q0, q1, q2)
     best = math.inf
     m = len(pts)
     for k in range(m):
@@ -2451,7 +2452,7 @@ def _seeds(ctx: _Context, U: _Unit, pc: _Pieces, gr: _Graph):
     def dist(p, pi, n):
         # (the inward normals are computed here and not kept: later splits ask for few of
         # these polygons, 8 of 140 in the benchmark)
-        return _point_poly_dist(p, [V[i] for i in pc.pieces[pi][0]], n)
+        return _point_poly_dist(p, [V[i] for i in pc.pieces[pi][0]], n, gr.centroid(pi))
 
     def piece_of(f, cand):
         """The piece holding the faceton's point, else the nearest one (ties: lowest index)."""
@@ -2523,11 +2524,12 @@ def _flood(ctx: _Context, units, sides, graphs, cuts, seeds=None) -> bool:
         gr = graphs[u]
         heap = list(starts)
         heapq.heapify(heap)
-        reached, adj, touch, dist = gr.reached, gr.adj, gr.touch, gr.dist
+        reached, adj, touch, dist, cent = gr.reached, gr.adj, gr.touch, gr.dist, gr.cent
         got = arrived[u]
         rank = units[u].rank
         watch = graphs[1 - u].passive_cuts
         pop, push = heapq.heappop, heapq.heappush
+        sqrt = math.sqrt
         while heap:
             d, pi = pop(heap)
             if reached[pi]:
@@ -2539,15 +2541,24 @@ def _flood(ctx: _Context, units, sides, graphs, cuts, seeds=None) -> bool:
                 got.update(tp)
                 if watch and not watch.isdisjoint(tp):
                     raise _Passive  # arrived at a passive intersection of the other unit
-            # adj entries: neighbour, barrier, edge midpoint, centroid -> midpoint,
-            # midpoint -> neighbour's centroid, midpoint in quanta
-            for qj, bar, mid, w1, w2, mq in adj[pi]:
+            c0, c1, c2 = cent[pi]
+            for qj, bar, mid in adj[pi]:  # neighbour, barrier, midpoint of the shared edge
                 if reached[qj]:
                     continue
-                dm = d + w1
+                # the steps centroid -> midpoint -> neighbour's centroid (as _norm(_sub(.))
+                # computes them), made here for the edges the flood takes (~60 % of them)
+                m0, m1, m2 = mid
+                d0, d1, d2 = m0 - c0, m1 - c1, m2 - c2
+                dm = d + sqrt(d0 * d0 + d1 * d1 + d2 * d2)
+                e0, e1, e2 = cent[qj]
+                d0, d1, d2 = m0 - e0, m1 - e1, m2 - e2
+                w2 = sqrt(d0 * d0 + d1 * d1 + d2 * d2)
                 if bar is None:
                     push(heap, (dm + w2, qj))
                 else:
+                    # the front's key: distance, then midpoint, in quanta (computed here,
+                    # for the few edges that become fronts, not for every edge of the graph)
+                    mq = [round(mid[0] / q), round(mid[1] / q), round(mid[2] / q)]
                     push(fronts, ((round(dm / q), mq, rank, u, qj), qj, bar, dm, mid, w2))
 
     try:

@@ -17,7 +17,9 @@ Modules:
 - :mod:`.common`        translate, icon paths, parameters
 """
 
-from .common import translate, QT_TRANSLATE_NOOP, icon, ui_file  # noqa: F401
+from .common import translate, QT_TRANSLATE_NOOP, icon, ui_file
+
+__all__ = ["translate", "QT_TRANSLATE_NOOP", "icon", "ui_file", "attach_viewprovider"]
 
 
 def attach_viewprovider(obj):

@@ -9,4 +9,6 @@ leaving an alias behind.
 - :class:`~.group.FacetonModel`   -- the root (the building); its Shape is the model's shell.
 """
 
-from .common import role, is_faceton, is_group, is_model, root_model  # noqa: F401
+from .common import role, is_faceton, is_group, is_model, root_model
+
+__all__ = ["role", "is_faceton", "is_group", "is_model", "root_model"]

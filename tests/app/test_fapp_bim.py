@@ -1,14 +1,11 @@
 """Solids, Arch/IFC (read back with ifcopenshell) and STEP (read back with FreeCAD)."""
 
 import os
-import unittest
 
 import fapp_util
 from fapp_util import BOX, BOX_VOLUME, DocTestCase
 
-import FreeCAD
-
-from FacetonWorkbench import bim, make, shapes
+from FacetonWorkbench import bim, shapes
 from FacetonWorkbench.objects.group import mesh_of
 
 

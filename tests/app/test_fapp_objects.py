@@ -1,8 +1,5 @@
 """Objects and the scripting API: creation, recompute, the face map, groups, undo/redo."""
 
-import unittest
-
-import fapp_util
 from fapp_util import BOX, BOX_VOLUME, DocTestCase
 
 import FreeCAD

@@ -1,9 +1,7 @@
 """Save and reopen in a fresh FreeCADCmd process; old files gain new properties;
 document <-> scene file."""
 
-import json
 import os
-import unittest
 
 import fapp_util
 from fapp_util import BOX, BOX_VOLUME, DocTestCase, run_freecadcmd, scene_dict
@@ -12,7 +10,6 @@ import FreeCAD
 
 from FacetonWorkbench import docio, make
 from FacetonWorkbench.bounding.scene import SceneError, load_scene, scene_from_dict
-from FacetonWorkbench.objects.faceton import point_normal
 
 REOPEN = r'''
 import json, os

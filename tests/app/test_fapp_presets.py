@@ -1,8 +1,5 @@
 """Predefined groups: parameters as properties, members regenerated, one undo step each."""
 
-import unittest
-
-import fapp_util
 from fapp_util import DocTestCase
 
 import FreeCAD

@@ -5,11 +5,10 @@ import math
 import os
 import random
 
-import numpy as np
 import pytest
 
 from FacetonWorkbench.bounding import Faceton, bound
-from FacetonWorkbench.bounding.scene import SceneError, load_scene, save_scene, Scene
+from FacetonWorkbench.bounding.scene import SceneError, load_scene, save_scene
 from invariants import check_mesh, mesh_signature
 from scenes import box, room_block, tangent_polytope
 

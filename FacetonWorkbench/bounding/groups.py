@@ -2847,10 +2847,37 @@ def _t_junctions(ctx, verts, faces, srcs, lines):
     # alone (o_j, as below) already rules out nearly every vertex, since |o_j| > 2 tol
     # makes D2 >= o_j^2 > tol^2 (a rounded sum of non-negative terms is at least each)
     step = max(1, 20000 // max(1, len(verts)))
-    jmin = np.argmin(np.abs(U[keep]), axis=1).tolist()
+
+    def record(sel, rows, cols, tv):  # the lines of ``sel`` with three vertices or more
+        b = 0
+        for li, e in zip(sel, np.cumsum(np.bincount(rows, minlength=len(sel))).tolist()):
+            if e - b >= 3:
+                found[li] = (cols[b:e], tv[b:e])
+            b = e
+
+    # the lines along a coordinate axis k (u = e_k exactly, nearly all of them in scenes of
+    # boxes) without the matmul: there T = w_k and the offset is w with its k-th component
+    # zeroed, exactly (u's zeros make zero products and its 1 an exact one, whatever order
+    # or fused multiply-add the matmul uses), so D2 is the sum of the other two squares bit
+    # for bit (adding the zero changes nothing); only a zero T's sign could differ, which
+    # none of the comparisons below sees
+    Uk = U[keep]
+    ax = np.argmax(Uk, axis=1)
+    ax = np.where(((Uk == 0.0).sum(axis=1) == 2) & (Uk.max(axis=1) == 1.0), ax, -1).tolist()
+    for k in range(3):
+        group = [li for li, a in zip(keep, ax) if a == k]
+        i, j = (k + 1) % 3, (k + 2) % 3
+        for c in range(0, len(group), step):
+            sel = group[c:c + step]
+            Xs = X0[sel]
+            Wi = np.subtract(verts[:, i], Xs[:, i, None])
+            Wj = np.subtract(verts[:, j], Xs[:, j, None])
+            rows, cols = np.nonzero(Wi * Wi + Wj * Wj <= tol * tol)  # (ascending per line)
+            record(sel, rows, cols, verts[cols, k] - Xs[rows, k])
+    jmin = np.argmin(np.abs(Uk), axis=1).tolist()
     screen = 2.0 * tol if tol * tol > 1e-280 else np.inf  # (a square that could underflow)
     for jj in range(3):
-        group = [li for li, j in zip(keep, jmin) if j == jj]
+        group = [li for li, j, a in zip(keep, jmin, ax) if j == jj and a < 0]
         for c in range(0, len(group), step):
             sel = group[c:c + step]
             Xs, Us = X0[sel], U[sel]
@@ -2866,12 +2893,7 @@ def _t_junctions(ctx, verts, faces, srcs, lines):
             Wc, tv, Uc = W[rows, cols], T[rows, cols], Us[rows]
             o0, o1, o2 = (Wc[:, j] - tv * Uc[:, j] for j in range(3))
             ok = o0 * o0 + o2 * o2 + o1 * o1 <= tol * tol
-            rows, cols, tv = rows[ok], cols[ok], tv[ok]  # (ascending per line)
-            b = 0
-            for li, e in zip(sel, np.cumsum(np.bincount(rows, minlength=len(sel))).tolist()):
-                if e - b >= 3:
-                    found[li] = (cols[b:e], tv[b:e])
-                b = e
+            record(sel, rows[ok], cols[ok], tv[ok])  # (ascending per line)
     on_lines = [found[li] for li in keep if li in found]
     if not on_lines:
         return

@@ -2657,9 +2657,10 @@ def _assemble(ctx: _Context, units: List[_Unit], lines) -> Mesh:
     out_o = [out_o[i] for i in order]
     out_s = [out_s[i] for i in order]
     used = sorted({v for f in out_f for v in f})
-    re = {v: k for k, v in enumerate(used)}
-    verts = verts[used]
-    out_f = [[re[v] for v in f] for f in out_f]
+    if len(used) < len(verts):  # (else every vertex is used: the numbering stays)
+        re = {v: k for k, v in enumerate(used)}
+        verts = verts[used]
+        out_f = [[re[v] for v in f] for f in out_f]
     _orient(verts, out_f, out_s)
     names = [ctx.names[o] for o in out_o]
     present = set(names)
@@ -3034,6 +3035,8 @@ def _merge_coplanar(ctx, vt, faces, owners, srcs):
     """Merge two faces of one faceton sharing an edge used by no other face, while the
     union stays convex (G9). Faces are removed in place (lists shrink). ``vt``: the
     vertices as tuples."""
+    if len(set(owners)) == len(owners):  # no two faces of one faceton: no pair to merge
+        return
     nrm = ctx.Nt  # the owners' normals as tuples
     failed = set()  # pairs of faces (as they were) whose union is not convex: not retried
     # each face wound counter-clockwise (_wound) when first tried, kept until it changes
@@ -3288,7 +3291,7 @@ def _shells_inward(verts, faces, flip, comps):
     if not comps:
         return []
     fs = [[faces[fi][::-1] if flip[fi] else faces[fi] for fi in comp] for comp in comps]
-    ntri = [sum(max(len(f) - 2, 0) for f in c) for c in fs]
+    ntri = [sum(map(len, c)) - 2 * len(c) for c in fs]  # (faces of three vertices or more)
     u = 2.0 ** -53
     if sum(ntri) < 64:
         # few triangles: plain floats (numpy's fixed cost per call would dominate)
@@ -3317,14 +3320,14 @@ def _shells_inward(verts, faces, flip, comps):
         j = np.arange(int(nt.sum())) - np.repeat(np.cumsum(nt) - nt, nt)
         i0, i1, i2 = FA[base], FA[base + 1 + j], FA[base + 2 + j]
         ci = np.repeat(np.arange(len(comps)), ntri)
-        P = verts[i0]
-        D, E = verts[i1] - P, verts[i2] - P
-        vol = np.bincount(ci, weights=(np.cross(D, E) * P).sum(axis=1), minlength=len(comps))
-        aD, aE = np.abs(D), np.abs(E)
-        mag = np.bincount(ci, weights=(aD[:, 1] * aE[:, 2] + aD[:, 2] * aE[:, 1]) * np.abs(P[:, 0])
-                          + (aD[:, 2] * aE[:, 0] + aD[:, 0] * aE[:, 2]) * np.abs(P[:, 1])
-                          + (aD[:, 0] * aE[:, 1] + aD[:, 1] * aE[:, 0]) * np.abs(P[:, 2]),
-                          minlength=len(comps))
+        # (coordinates as rows: np.cross and strided columns cost more than the products)
+        P = verts[i0].T
+        D, E = verts[i1].T - P, verts[i2].T - P
+        vol = np.bincount(ci, weights=(D[1] * E[2] - D[2] * E[1]) * P[0] + (D[2] * E[0] - D[0] * E[2]) * P[1]
+                          + (D[0] * E[1] - D[1] * E[0]) * P[2], minlength=len(comps))
+        aD, aE, aP = np.abs(D), np.abs(E), np.abs(P)
+        mag = np.bincount(ci, weights=(aD[1] * aE[2] + aD[2] * aE[1]) * aP[0] + (aD[2] * aE[0] + aD[0] * aE[2]) * aP[1]
+                          + (aD[0] * aE[1] + aD[1] * aE[0]) * aP[2], minlength=len(comps))
         est = zip(vol.tolist(), mag.tolist())
     out = []
     for c, nt, (vol, mag) in zip(fs, ntri, est):

@@ -2865,16 +2865,15 @@ def _t_junctions(ctx, verts, faces, srcs, lines):
     Uk = U[keep]
     ax = np.argmax(Uk, axis=1)
     ax = np.where(((Uk == 0.0).sum(axis=1) == 2) & (Uk.max(axis=1) == 1.0), ax, -1).tolist()
+    by = [None] * 3  # per coordinate: the vertices' order along it and their coordinates
     for k in range(3):
-        group = [li for li, a in zip(keep, ax) if a == k]
-        i, j = (k + 1) % 3, (k + 2) % 3
-        for c in range(0, len(group), step):
-            sel = group[c:c + step]
-            Xs = X0[sel]
-            Wi = np.subtract(verts[:, i], Xs[:, i, None])
-            Wj = np.subtract(verts[:, j], Xs[:, j, None])
-            rows, cols = np.nonzero(Wi * Wi + Wj * Wj <= tol * tol)  # (ascending per line)
-            record(sel, rows, cols, verts[cols, k] - Xs[rows, k])
+        sel = [li for li, a in zip(keep, ax) if a == k]
+        if sel:
+            for c in range(3):
+                if c != k and by[c] is None:
+                    order = np.argsort(verts[:, c], kind="stable")
+                    by[c] = (order, verts[order, c])
+            record(sel, *_axis_hits(verts, X0[sel], k, tol, by))
     jmin = np.argmin(np.abs(Uk), axis=1).tolist()
     screen = 2.0 * tol if tol * tol > 1e-280 else np.inf  # (a square that could underflow)
     for jj in range(3):
@@ -2958,6 +2957,37 @@ def _t_junctions(ctx, verts, faces, srcs, lines):
             srcs[fi] = new_s
             for v in new_f:  # (a face only gains vertices: once held, held for good)
                 changed_at.setdefault(v, set()).add(fi)
+
+
+def _axis_hits(verts, X, k, tol, by):
+    """The (line, vertex) pairs within ``tol`` for lines x + t e_k (``X``: their points), as
+    _t_junctions tests them (D2 the sum of the squares of the offset's two other
+    components): (rows, cols, t) ascending by line, then by vertex. ``by[c]``: the
+    vertices' order along coordinate c and their coordinates in that order.
+
+    Only the vertices whose c-th coordinate lies in a window about the line's are tested,
+    for the one of the two other coordinates c with fewer of them (found by bisection in
+    the sorted coordinates): a pair within tol has |w_c| <= 2 tol (its square alone is at
+    most tol^2, and 4 tol^2 exceeds that), and the window is wider by 2 tol and by far
+    more than the roundings of w_c and of the window's ends."""
+    best = None
+    for c in ((k + 1) % 3, (k + 2) % 3):
+        order, vc = by[c]
+        w = 4.0 * tol + 1e-12 * np.abs(X[:, c]) if tol * tol > 1e-280 else np.inf  # (squares that could underflow)
+        lo = np.searchsorted(vc, X[:, c] - w, "left")
+        count = np.searchsorted(vc, X[:, c] + w, "right") - lo
+        if best is None or count.sum() < best[2].sum():
+            best = (order, lo, count)
+    order, lo, count = best
+    rows = np.repeat(np.arange(len(X)), count)
+    cols = order[np.arange(len(rows)) - np.repeat(np.cumsum(count) - count - lo, count)]
+    i, j = (k + 1) % 3, (k + 2) % 3
+    wi = verts[cols, i] - X[rows, i]
+    wj = verts[cols, j] - X[rows, j]
+    ok = wi * wi + wj * wj <= tol * tol
+    key = np.sort(rows[ok] * len(verts) + cols[ok])  # (the window's vertices: in order along c)
+    rows, cols = key // len(verts), key % len(verts)
+    return rows, cols, verts[cols, k] - X[rows, k]
 
 
 def _edge_line_faces(faces, on_lines, nv, tol):

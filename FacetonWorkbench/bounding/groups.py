@@ -2650,9 +2650,14 @@ def _assemble(ctx: _Context, units: List[_Unit], lines) -> Mesh:
         rank = ctx.rank
         rk = [int(rank[o]) for o in out_o]
     else:
-        low = verts[_padded_ids(out_f)].min(axis=1).tolist()  # each face's smallest corner
+        # each face's smallest corner: the minima of its vertices' rows, face by face
+        L = np.fromiter(map(len, out_f), dtype=np.int64, count=len(out_f))
+        ids = np.fromiter(chain.from_iterable(out_f), dtype=np.int64, count=int(L.sum()))
+        low = np.minimum.reduceat(verts[ids], np.cumsum(L) - L, axis=0).tolist()
         rk = ctx.rank[np.asarray(out_o, dtype=np.int64)].tolist()
-    order = sorted(range(len(out_f)), key=lambda i: (rk[i], tuple(low[i])))
+    # (sorting the keys with the index, which breaks ties as a stable sort does, without a
+    # key function's call per face)
+    order = [i for _, _, i in sorted(zip(rk, low, range(len(out_f))))]
     out_f = [out_f[i] for i in order]
     out_o = [out_o[i] for i in order]
     out_s = [out_s[i] for i in order]

@@ -2722,7 +2722,7 @@ def _clean_all(ctx, faces, owners, srcs, verts, vt):
 
     Many faces (of 3 vertices or more): the faces with distinct vertices (nearly all) are
     tested at once, the area and perimeter summed edge by edge in the same order
-    (add.accumulate along a row is sequential; the rows padded with zeros), the others
+    (add.accumulate along a row is sequential; the padding adds zeros), the others
     one by one."""
     merge = ctx.merge
     out_f, out_o, out_s = [], [], []
@@ -2734,18 +2734,22 @@ def _clean_all(ctx, faces, owners, srcs, verts, vt):
         return out_f, out_o, out_s
     k = np.arange(int(L.max()))[None, :]
     valid = k < L[:, None]
-    pid = _padded_ids(faces)
+    # the faces' vertex ids, each row padded with the face's first vertex: an edge's end is
+    # then the next in the row (the first after the last), and the padding's edges, with
+    # equal ends, add exactly 0.0 (a1 * a2 - a2 * a1, a length of 0)
+    flat = np.fromiter(chain.from_iterable(faces), dtype=np.int64, count=int(L.sum()))
+    pid = flat[(np.cumsum(L) - L)[:, None] + np.where(valid, k, 0)]
     # a repeated vertex: equal neighbours in the sorted row (the padding made distinct)
     srt = np.sort(np.where(valid, pid, -1 - k), axis=1)
     simple = (~(srt[:, 1:] == srt[:, :-1]).any(axis=1)).tolist()
-    P = verts[pid]
-    Q = verts[pid[np.arange(len(faces))[:, None], np.where(k + 1 < L[:, None], k + 1, 0)]]
-    a0, a1, a2 = P[:, :, 0], P[:, :, 1], P[:, :, 2]
-    b0, b1, b2 = Q[:, :, 0], Q[:, :, 1], Q[:, :, 2]
+    nxt = np.concatenate([pid[:, 1:], pid[:, :1]], axis=1)
+    # (the coordinates one at a time: rows of floats, cheaper than the last axis of 3)
+    a0, a1, a2 = (verts[:, j][pid] for j in range(3))
+    b0, b1, b2 = (verts[:, j][nxt] for j in range(3))
     e0, e1, e2 = b0 - a0, b1 - a1, b2 - a2
 
-    def total(t):  # the row's terms summed left to right, padding adding 0.0
-        return np.add.accumulate(np.where(valid, t, 0.0), axis=1)[:, -1]
+    def total(t):  # the row's terms summed left to right
+        return np.add.accumulate(t, axis=1)[:, -1]
 
     x0 = total(a1 * b2 - a2 * b1)
     x1 = total(a2 * b0 - a0 * b2)

@@ -3077,7 +3077,13 @@ def _merge_coplanar(ctx, vt, faces, owners, srcs):
     if len(set(owners)) == len(owners):  # no two faces of one faceton: no pair to merge
         return
     nrm = ctx.Nt  # the owners' normals as tuples
-    failed = set()  # pairs of faces (as they were) whose union is not convex: not retried
+    # pairs of faces (as they were) whose union is not convex: not retried. A face is named
+    # by a number, a new one when it changes (cheaper than its vertices as a key; a union
+    # refused depends on the two faces' vertices alone, so a pair that would be retried
+    # for being named anew would be refused again)
+    failed = set()
+    name = list(range(len(faces)))
+    fresh = len(faces)
     # each face wound counter-clockwise (_wound) when first tried, kept until it changes
     wound: List[Optional[tuple]] = [None] * len(faces)
     while True:
@@ -3086,7 +3092,7 @@ def _merge_coplanar(ctx, vt, faces, owners, srcs):
         for p, q in _merge_pairs(faces, owners, len(vt)):
             if p in dead or q in dead:
                 continue
-            fk = (tuple(faces[p]), tuple(faces[q]), owners[p])
+            fk = (name[p], name[q])
             if fk in failed:
                 continue
             n = nrm[owners[p]]
@@ -3102,6 +3108,8 @@ def _merge_coplanar(ctx, vt, faces, owners, srcs):
                 continue
             faces[p], srcs[p] = res
             wound[p] = None
+            name[p] = fresh
+            fresh += 1
             dead.add(q)
             merged = True
         if not merged:
@@ -3111,6 +3119,7 @@ def _merge_coplanar(ctx, vt, faces, owners, srcs):
         owners[:] = [owners[i] for i in keep]
         srcs[:] = [srcs[i] for i in keep]
         wound = [wound[i] for i in keep]
+        name = [name[i] for i in keep]
 
 
 def _merge_pairs(faces, owners, nv):

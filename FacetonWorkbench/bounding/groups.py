@@ -3089,7 +3089,7 @@ def _merge_coplanar(ctx, vt, faces, owners, srcs):
     while True:
         merged = False
         dead = set()
-        for p, q in _merge_pairs(faces, owners, len(vt)):
+        for p, q, edge in _merge_pairs(faces, owners, len(vt)):
             if p in dead or q in dead:
                 continue
             fk = (name[p], name[q])
@@ -3102,7 +3102,9 @@ def _merge_coplanar(ctx, vt, faces, owners, srcs):
             wb = wound[q]
             if wb is None:
                 wb = wound[q] = _wound(vt, faces[q], srcs[q], n)
-            res = _union(vt, wa, wb, n, ctx.merge)
+            res = None
+            if not _refused_at(vt, wa[0], wb[0], edge, n, ctx.merge):
+                res = _union(vt, wa, wb, n, ctx.merge)
             if res is None:
                 failed.add(fk)
                 continue
@@ -3124,7 +3126,8 @@ def _merge_coplanar(ctx, vt, faces, owners, srcs):
 
 def _merge_pairs(faces, owners, nv):
     """The pairs (p, q), p < q, of faces of one faceton sharing an edge used by no other
-    face, in the order of the edges' first use (face by face, edge by edge)."""
+    face, in the order of the edges' first use (face by face, edge by edge), each with
+    that edge: (p, q, (a, b)), a < b."""
     ne = sum(map(len, faces))
     if ne < 400:
         # few edges: a dict of the edges' users (numpy's fixed cost per call would dominate)
@@ -3132,7 +3135,7 @@ def _merge_pairs(faces, owners, nv):
         for fi, f in enumerate(faces):
             for a, b in zip(f, f[1:] + f[:1]):
                 edge_users[(a, b) if a < b else (b, a)].append(fi)
-        return [(p, q) for p, q in (u for u in edge_users.values() if len(u) == 2)
+        return [(p, q, e) for e, (p, q) in ((e, u) for e, u in edge_users.items() if len(u) == 2)
                 if p != q and owners[p] == owners[q]]
     # the same pairs by sorting the edges' keys: each key's users are its first two uses
     # in edge order (stable sort), the pairs ordered by the key's first use
@@ -3153,7 +3156,9 @@ def _merge_pairs(faces, owners, nv):
     ow = np.asarray(owners)
     ok = np.flatnonzero((P != Q) & (ow[P] == ow[Q]))
     ok = ok[np.argsort(order[two[ok]], kind="stable")]
-    return list(zip(P[ok].tolist(), Q[ok].tolist()))
+    first = order[two[ok]]
+    return list(zip(P[ok].tolist(), Q[ok].tolist(),
+                    zip(np.minimum(EA, EB)[first].tolist(), np.maximum(EA, EB)[first].tolist())))
 
 
 def _wound(verts, f, s, n):
@@ -3199,14 +3204,9 @@ def _union(verts, a, b, n, tol):
         # first, from their neighbours on a and b (as the union's boundary has them, when
         # a's vertices are distinct; the test of every corner below repeats them)
         i0, il = pos_a[first], pos_a[last]
-        for p, q, r in ((fb[s0 - 1], first, fa[(i0 + 1) % ma]), (fa[il - 1], last, fb[(e + 2) % mb])):
-            (p0, p1, p2), (q0, q1, q2), (r0, r1, r2) = verts[p], verts[q], verts[r]
-            a0, a1, a2 = q0 - p0, q1 - p1, q2 - p2
-            b0, b1, b2 = r0 - q0, r1 - q1, r2 - q2
-            la = math.sqrt(a0 * a0 + a1 * a1 + a2 * a2)
-            lb = math.sqrt(b0 * b0 + b1 * b1 + b2 * b2)
-            if (a1 * b2 - a2 * b1) * n0 + (a2 * b0 - a0 * b2) * n1 + (a0 * b1 - a1 * b0) * n2 < -tol * (la + lb):
-                return None
+        if _turns_right(verts, fb[s0 - 1], first, fa[(i0 + 1) % ma], n, tol) or \
+                _turns_right(verts, fa[il - 1], last, fb[(e + 2) % mb], n, tol):
+            return None
     out, out_s = [], []
     i = pos_a[first]
     while fa[i] != last:
@@ -3235,6 +3235,46 @@ def _union(verts, a, b, n, tol):
             if (e1 * w2 - e2 * w1) * n0 + (e2 * w0 - e0 * w2) * n1 + (e0 * w1 - e1 * w0) * n2 < lim:
                 return None
     return out, out_s
+
+
+def _turns_right(verts, p, q, r, n, tol) -> bool:
+    """Whether the corner p -> q -> r turns right about ``n`` by more than ``tol``, as
+    _union tests the corners of a union (_sub, _norm, _cross and _dot inlined)."""
+    n0, n1, n2 = n
+    (p0, p1, p2), (q0, q1, q2), (r0, r1, r2) = verts[p], verts[q], verts[r]
+    a0, a1, a2 = q0 - p0, q1 - p1, q2 - p2
+    b0, b1, b2 = r0 - q0, r1 - q1, r2 - q2
+    la = math.sqrt(a0 * a0 + a1 * a1 + a2 * a2)
+    lb = math.sqrt(b0 * b0 + b1 * b1 + b2 * b2)
+    return (a1 * b2 - a2 * b1) * n0 + (a2 * b0 - a0 * b2) * n1 + (a0 * b1 - a1 * b0) * n2 < -tol * (la + lb)
+
+
+def _refused_at(verts, fa, fb, edge, n, tol) -> bool:
+    """Whether _union is sure to refuse faces ``fa`` and ``fb`` (wound counter-clockwise,
+    of distinct vertices, as _clean leaves them) that shared ``edge`` (two vertex ids)
+    when the pairs were found: when the edge is still in both, and alone their shared
+    chain, the corners at its ends as _union tests them first (most unions are refused
+    there; this finds them without _union's sets of edges and vertices)."""
+    u, v = edge
+    if u not in fa or v not in fb or v not in fa or u not in fb:
+        return False
+    ma, mb = len(fa), len(fb)
+    i = fa.index(u)
+    if fa[(i + 1) % ma] == v:  # a runs x -> y
+        x, y = u, v
+    elif fa[i - 1] == v:
+        x, y = v, u
+    else:
+        return False
+    j = fb.index(y)
+    if fb[(j + 1) % mb] != x:  # b does not run back along it
+        return False
+    iy, ix = fa.index(y), fa.index(x)
+    before, after = fb[j - 1], fb[(j + 2) % mb]  # b's vertices before y and after x
+    if fa[(iy + 1) % ma] == before or fa[ix - 1] == after:  # the chain goes on
+        return False
+    return _turns_right(verts, before, y, fa[(iy + 1) % ma], n, tol) or \
+        _turns_right(verts, fa[ix - 1], x, after, n, tol)
 
 
 def _orient(verts, faces, srcs):

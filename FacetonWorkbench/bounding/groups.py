@@ -2640,10 +2640,14 @@ def _assemble(ctx: _Context, units: List[_Unit], lines) -> Mesh:
         inv = inverse.tolist()
     verts = flat[uniq]
     vt = [tuple(v) for v in verts.tolist()]
-    out_f, out_o, out_s = _clean_all(ctx, [[inv[i] for i in f] for f in faces], owners, srcs,
-                                     verts, vt)
+    out_f, out_o, out_s, out_c = _clean_all(ctx, [[inv[i] for i in f] for f in faces], owners,
+                                            srcs, verts, vt)
+    cleaned = list(out_f)
     _t_junctions(ctx, verts, out_f, out_s, lines)
-    _merge_coplanar(ctx, vt, out_f, out_o, out_s)
+    # the windings _clean found, for the faces _t_junctions left as they were (it replaces
+    # the lists of those it changes)
+    out_c = [cw if f is g else None for cw, f, g in zip(out_c, out_f, cleaned)]
+    _merge_coplanar(ctx, vt, out_f, out_o, out_s, out_c)
     # canonical order: by owner rank, then by smallest vertex (lexicographic)
     if len(out_f) < 64:  # few faces: plain min and indexing (numpy's cost per call dominates)
         low = [tuple(map(min, zip(*[vt[v] for v in f]))) for f in out_f]
@@ -2718,20 +2722,21 @@ def _fuse_few(P, radius):
 
 
 def _clean_all(ctx, faces, owners, srcs, verts, vt):
-    """_clean of every face (its vertex ids after fusion), in order: (faces, owners, srcs).
+    """_clean of every face (its vertex ids after fusion), in order: (faces, owners, srcs,
+    cws), ``cws`` whether each face runs clockwise about its owner's normal.
 
     Many faces (of 3 vertices or more): the faces with distinct vertices (nearly all) are
     tested at once, the area and perimeter summed edge by edge in the same order
     (add.accumulate along a row is sequential; the padding adds zeros), the others
     one by one."""
     merge = ctx.merge
-    out_f, out_o, out_s = [], [], []
+    out_f, out_o, out_s, out_c = [], [], [], []
     L = np.fromiter(map(len, faces), dtype=np.int64, count=len(faces))
     if len(faces) < 200 or L.min() < 3:
         for f, o, s in zip(faces, owners, srcs):
-            for ids, ss in _clean(f, s, vt, ctx.Nt[o], merge):
-                out_f.append(ids); out_o.append(o); out_s.append(ss)
-        return out_f, out_o, out_s
+            for ids, ss, cw in _clean(f, s, vt, ctx.Nt[o], merge):
+                out_f.append(ids); out_o.append(o); out_s.append(ss); out_c.append(cw)
+        return out_f, out_o, out_s, out_c
     k = np.arange(int(L.max()))[None, :]
     valid = k < L[:, None]
     # the faces' vertex ids, each row padded with the face's first vertex: an edge's end is
@@ -2756,21 +2761,24 @@ def _clean_all(ctx, faces, owners, srcs, verts, vt):
     x2 = total(a0 * b1 - a1 * b0)
     per = total(np.sqrt(e0 * e0 + e1 * e1 + e2 * e2))
     N = ctx.N[np.asarray(owners, dtype=np.int64)]
-    keep = (~(np.abs(0.5 * (x0 * N[:, 0] + x1 * N[:, 1] + x2 * N[:, 2])) <= merge * per)).tolist()
-    for f, o, s, ok, kp in zip(faces, owners, srcs, simple, keep):
+    dot = x0 * N[:, 0] + x1 * N[:, 1] + x2 * N[:, 2]
+    keep = (~(np.abs(0.5 * dot) <= merge * per)).tolist()
+    for f, o, s, ok, kp, cw in zip(faces, owners, srcs, simple, keep, (dot < 0).tolist()):
         if ok:
             if kp:
-                out_f.append(f); out_o.append(o); out_s.append(s)
+                out_f.append(f); out_o.append(o); out_s.append(s); out_c.append(cw)
             continue
-        for ids, ss in _clean(f, s, vt, ctx.Nt[o], merge):
-            out_f.append(ids); out_o.append(o); out_s.append(ss)
-    return out_f, out_o, out_s
+        for ids, ss, cw in _clean(f, s, vt, ctx.Nt[o], merge):
+            out_f.append(ids); out_o.append(o); out_s.append(ss); out_c.append(cw)
+    return out_f, out_o, out_s, out_c
 
 
 def _clean(ids, srcs, vt, normal, merge):
     """A face after vertex fusion: collapsed edges dropped, a face pinched at a repeated
     vertex split into its loops, loops thinner than ``merge`` dropped (as the plain
-    kernel's assembly does). ``normal``: the owner's normal as a tuple of floats."""
+    kernel's assembly does). ``normal``: the owner's normal as a tuple of floats. The
+    loops kept as (ids, srcs, cw), ``cw`` whether the loop runs clockwise about the normal
+    (its area's sign, as _wound finds it)."""
     if len(set(ids)) == len(ids):  # nothing fused here: no collapsed edge, no pinch
         loops = [(ids, srcs)]
     else:
@@ -2790,9 +2798,10 @@ def _clean(ids, srcs, vt, normal, merge):
             x2 += a0 * b1 - a1 * b0
             e0, e1, e2 = b0 - a0, b1 - a1, b2 - a2
             per += math.sqrt(e0 * e0 + e1 * e1 + e2 * e2)
-        if abs(0.5 * (x0 * n0 + x1 * n1 + x2 * n2)) <= merge * per:
+        dot = x0 * n0 + x1 * n1 + x2 * n2
+        if abs(0.5 * dot) <= merge * per:
             continue
-        out.append((f, s))
+        out.append((f, s, dot < 0))
     return out
 
 
@@ -3070,10 +3079,11 @@ def _first_rows(A: np.ndarray) -> np.ndarray:
     return np.sort(order[lead])
 
 
-def _merge_coplanar(ctx, vt, faces, owners, srcs):
+def _merge_coplanar(ctx, vt, faces, owners, srcs, cws):
     """Merge two faces of one faceton sharing an edge used by no other face, while the
     union stays convex (G9). Faces are removed in place (lists shrink). ``vt``: the
-    vertices as tuples."""
+    vertices as tuples; ``cws``: whether each face runs clockwise about its owner's normal,
+    where known (else None)."""
     if len(set(owners)) == len(owners):  # no two faces of one faceton: no pair to merge
         return
     nrm = ctx.Nt  # the owners' normals as tuples
@@ -3098,10 +3108,10 @@ def _merge_coplanar(ctx, vt, faces, owners, srcs):
             n = nrm[owners[p]]
             wa = wound[p]
             if wa is None:
-                wa = wound[p] = _wound(vt, faces[p], srcs[p], n)
+                wa = wound[p] = _wound(vt, faces[p], srcs[p], n, cws[p])
             wb = wound[q]
             if wb is None:
-                wb = wound[q] = _wound(vt, faces[q], srcs[q], n)
+                wb = wound[q] = _wound(vt, faces[q], srcs[q], n, cws[q])
             res = None
             if not _refused_at(vt, wa[0], wb[0], edge, n, ctx.merge):
                 res = _union(vt, wa, wb, n, ctx.merge)
@@ -3109,7 +3119,7 @@ def _merge_coplanar(ctx, vt, faces, owners, srcs):
                 failed.add(fk)
                 continue
             faces[p], srcs[p] = res
-            wound[p] = None
+            wound[p] = cws[p] = None
             name[p] = fresh
             fresh += 1
             dead.add(q)
@@ -3121,6 +3131,7 @@ def _merge_coplanar(ctx, vt, faces, owners, srcs):
         owners[:] = [owners[i] for i in keep]
         srcs[:] = [srcs[i] for i in keep]
         wound = [wound[i] for i in keep]
+        cws = [cws[i] for i in keep]
         name = [name[i] for i in keep]
 
 
@@ -3161,17 +3172,20 @@ def _merge_pairs(faces, owners, nv):
                     zip(np.minimum(EA, EB)[first].tolist(), np.maximum(EA, EB)[first].tolist())))
 
 
-def _wound(verts, f, s, n):
+def _wound(verts, f, s, n, cw=None):
     """Face ``f`` (edge sources ``s``) wound counter-clockwise about ``n``: the sum of
-    cross(P[k], P[k + 1]) and its dot with n, as _cross and _dot compute them."""
-    n0, n1, n2 = n
-    P = [verts[i] for i in f]
-    x0 = x1 = x2 = 0.0
-    for (a0, a1, a2), (b0, b1, b2) in zip(P, P[1:] + P[:1]):
-        x0 += a1 * b2 - a2 * b1
-        x1 += a2 * b0 - a0 * b2
-        x2 += a0 * b1 - a1 * b0
-    if x0 * n0 + x1 * n1 + x2 * n2 < 0:
+    cross(P[k], P[k + 1]) and its dot with n, as _cross and _dot compute them (unless
+    ``cw`` already tells whether that dot is negative)."""
+    if cw is None:
+        n0, n1, n2 = n
+        P = [verts[i] for i in f]
+        x0 = x1 = x2 = 0.0
+        for (a0, a1, a2), (b0, b1, b2) in zip(P, P[1:] + P[:1]):
+            x0 += a1 * b2 - a2 * b1
+            x1 += a2 * b0 - a0 * b2
+            x2 += a0 * b1 - a1 * b0
+        cw = x0 * n0 + x1 * n1 + x2 * n2 < 0
+    if cw:
         return f[::-1], s[::-1][1:] + s[::-1][:1]
     return list(f), list(s)
 

@@ -167,7 +167,7 @@ import math
 import time
 from collections import defaultdict
 from contextlib import contextmanager
-from itertools import chain
+from itertools import accumulate, chain
 from dataclasses import dataclass, field
 from typing import Dict, List, Optional, Sequence
 
@@ -2694,13 +2694,14 @@ def _fuse_few(P, radius):
         return uniq.tolist(), inverse.tolist()
     far = 2.0 * radius
     root = list(range(n))
+    joined = False
 
     def find(i):
         while root[i] != i:
             i = root[i]
         return i
 
-    by_x = sorted(range(n), key=lambda i: P[i][0])
+    by_x = sorted(range(n), key=[p[0] for p in P].__getitem__)
     for k, i in enumerate(by_x):
         p0, p1, p2 = P[i]
         for j in by_x[k + 1:]:
@@ -2715,6 +2716,9 @@ def _fuse_few(P, radius):
                         root[b] = a
                     else:
                         root[a] = b
+                    joined = True
+    if not joined:  # (every point its own cluster)
+        return root, list(root)
     lab = [find(i) for i in range(n)]
     uniq = sorted(set(lab))
     at = {v: k for k, v in enumerate(uniq)}
@@ -3334,27 +3338,25 @@ def _face_neighbours(faces, nv):
     -1, also for an edge used twice by one face), and whether that face runs along it
     the same way: (other, same, start) as lists."""
     ne = sum(map(len, faces))
-    start = [0]
-    for f in faces:
-        start.append(start[-1] + len(f))
+    start = [0, *accumulate(map(len, faces))]
     if ne < 400:
-        # few edges: a dict of the edges' users (numpy's fixed cost per call would dominate)
+        # few edges: a dict of the edges' uses (face, whether it runs from the smaller id)
+        # by key (numpy's fixed cost per call would dominate)
         edge_faces: Dict[tuple, list] = defaultdict(list)
+        edges = []  # (face, key) of every edge, in order
         for fi, f in enumerate(faces):
             for a, b in zip(f, f[1:] + f[:1]):
-                if a < b:
-                    edge_faces[(a, b)].append((fi, True))
-                else:
-                    edge_faces[(b, a)].append((fi, False))
+                key = (a, b) if a < b else (b, a)
+                edges.append((fi, key))
+                edge_faces[key].append((fi, a < b))
         other, same = [], []
-        for fi, f in enumerate(faces):
-            for a, b in zip(f, f[1:] + f[:1]):
-                users = edge_faces[(a, b) if a < b else (b, a)]
-                if len(users) != 2 or users[0][0] == users[1][0]:
-                    other.append(-1); same.append(False)
-                    continue
-                g, gdir = users[1] if users[0][0] == fi else users[0]
-                other.append(g); same.append(gdir == (a < b))
+        for fi, key in edges:
+            users = edge_faces[key]
+            if len(users) != 2 or users[0][0] == users[1][0]:
+                other.append(-1); same.append(False)
+                continue
+            (g, gdir), (h, hdir) = users
+            other.append(h if g == fi else g); same.append(gdir == hdir)
         return other, same, start
     # the same by sorting the edges' keys (stable): an edge used twice pairs its two uses
     EL = np.fromiter(map(len, faces), dtype=np.int64, count=len(faces))

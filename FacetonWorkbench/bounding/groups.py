@@ -2665,8 +2665,9 @@ def _assemble(ctx: _Context, units: List[_Unit], lines) -> Mesh:
     out_f = [out_f[i] for i in order]
     out_o = [out_o[i] for i in order]
     out_s = [out_s[i] for i in order]
-    used = sorted({v for f in out_f for v in f})
+    used = {v for f in out_f for v in f}
     if len(used) < len(verts):  # (else every vertex is used: the numbering stays)
+        used = sorted(used)
         re = {v: k for k, v in enumerate(used)}
         verts = verts[used]
         out_f = [[re[v] for v in f] for f in out_f]
@@ -2675,7 +2676,7 @@ def _assemble(ctx: _Context, units: List[_Unit], lines) -> Mesh:
     present = set(names)
     box = tuple(fi for fi, s in enumerate(out_s) if BOX_SOURCE in s)
     empty = tuple(n for n in group_names if n not in present)
-    return Mesh(verts, [tuple(f) for f in out_f], names, box_faces=box,
+    return Mesh(verts, out_f, names, box_faces=box,  # (Mesh makes the faces tuples of ints)
                 edge_sources=[tuple(s) for s in out_s], empty=empty)
 
 

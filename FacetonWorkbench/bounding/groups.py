@@ -2864,13 +2864,6 @@ def _t_junctions(ctx, verts, faces, srcs, lines):
     # the vertices on each line (within tol) and their positions along it, for all lines
     # in a few batches (the same arithmetic as line by line), kept in the lines' order
     found = {}
-    # batches of some 20,000 (line, vertex) pairs: arrays of a few hundred kB, which the
-    # allocator reuses (batches ten times larger were mapped afresh each time, twice as
-    # slow); each line's arithmetic is the same whatever the batch. A batch's lines share
-    # the coordinate j in which their direction is smallest: the offset's j-th component
-    # alone (o_j, as below) already rules out nearly every vertex, since |o_j| > 2 tol
-    # makes D2 >= o_j^2 > tol^2 (a rounded sum of non-negative terms is at least each)
-    step = max(1, 20000 // max(1, len(verts)))
 
     def record(sel, rows, cols, tv):  # the lines of ``sel`` with three vertices or more
         b = 0
@@ -2897,6 +2890,14 @@ def _t_junctions(ctx, verts, faces, srcs, lines):
                     order = np.argsort(verts[:, c], kind="stable")
                     by[c] = (order, verts[order, c])
             record(sel, *_axis_hits(verts, X0[sel], k, tol, by))
+    # the other lines in batches of some 20,000 (line, vertex) pairs: arrays of a few
+    # hundred kB, which the allocator reuses (batches ten times larger were mapped afresh
+    # each time, twice as slow); each line's arithmetic is the same whatever the batch. A
+    # batch's lines share the coordinate j in which their direction is smallest: the
+    # offset's j-th component alone (o_j, as below) already rules out nearly every vertex,
+    # since |o_j| > 2 tol makes D2 >= o_j^2 > tol^2 (a rounded sum of non-negative terms
+    # is at least each)
+    step = max(1, 20000 // max(1, len(verts)))
     jmin = np.argmin(np.abs(Uk), axis=1).tolist()
     screen = 2.0 * tol if tol * tol > 1e-280 else np.inf  # (a square that could underflow)
     for jj in range(3):
@@ -2996,7 +2997,8 @@ def _axis_hits(verts, X, k, tol, by):
     best = None
     for c in ((k + 1) % 3, (k + 2) % 3):
         order, vc = by[c]
-        w = 4.0 * tol + 1e-12 * np.abs(X[:, c]) if tol * tol > 1e-280 else np.inf  # (squares that could underflow)
+        # (no window where squares could underflow)
+        w = 4.0 * tol + 1e-12 * np.abs(X[:, c]) if tol * tol > 1e-280 else np.inf
         lo = np.searchsorted(vc, X[:, c] - w, "left")
         count = np.searchsorted(vc, X[:, c] + w, "right") - lo
         if best is None or count.sum() < best[2].sum():
@@ -3092,10 +3094,10 @@ def _merge_coplanar(ctx, vt, faces, owners, srcs, cws):
     if len(set(owners)) == len(owners):  # no two faces of one faceton: no pair to merge
         return
     nrm = ctx.Nt  # the owners' normals as tuples
-    # pairs of faces (as they were) whose union is not convex: not retried. A face is named
-    # by a number, a new one when it changes (cheaper than its vertices as a key; a union
-    # refused depends on the two faces' vertices alone, so a pair that would be retried
-    # for being named anew would be refused again)
+    # pairs of faces (as they were) whose union is not convex: not retried. The faces are
+    # named by numbers, a new one when a face changes: cheaper keys than the faces'
+    # vertices, and the same pairs skipped (two faces equal to a refused pair but named
+    # otherwise would only be refused again: a refusal depends on the vertices alone)
     failed = set()
     name = list(range(len(faces)))
     fresh = len(faces)
@@ -3151,8 +3153,8 @@ def _merge_pairs(faces, owners, nv):
         for fi, f in enumerate(faces):
             for a, b in zip(f, f[1:] + f[:1]):
                 edge_users[(a, b) if a < b else (b, a)].append(fi)
-        return [(p, q, e) for e, (p, q) in ((e, u) for e, u in edge_users.items() if len(u) == 2)
-                if p != q and owners[p] == owners[q]]
+        return [(u[0], u[1], e) for e, u in edge_users.items()
+                if len(u) == 2 and u[0] != u[1] and owners[u[0]] == owners[u[1]]]
     # the same pairs by sorting the edges' keys: each key's users are its first two uses
     # in edge order (stable sort), the pairs ordered by the key's first use
     EL = np.fromiter(map(len, faces), dtype=np.int64, count=len(faces))

@@ -2628,16 +2628,19 @@ def _assemble(ctx: _Context, units: List[_Unit], lines) -> Mesh:
             b = e
         nv += len(uq)
         base += len(U.Va)
-    group_names = sorted({ctx.names[k] for U in units for k in _unit_facetons(U)})
+    group_names = sorted({ctx.names[k] for U in units for k in U.members})
     if not faces:
         return Mesh(np.zeros((0, 3)), [], [], empty=tuple(group_names))
     flat = np.concatenate(arrays)[picks]
     if len(flat) <= 64:  # (every pair compared, as close_pairs does for so few points)
         uniq, inv = _fuse_few(flat.tolist(), merge)
     else:
+        # np.unique(lab, return_inverse=True) without its sort: each cluster's label is its
+        # smallest index, which labels itself; a label's rank counts the labels below it
         lab = clusters(flat, merge)
-        uniq, inverse = np.unique(lab, return_inverse=True)
-        inv = inverse.tolist()
+        head = lab == np.arange(len(lab))
+        uniq = np.flatnonzero(head)
+        inv = (np.cumsum(head) - 1)[lab].tolist()
     verts = flat[uniq]
     vt = [tuple(v) for v in verts.tolist()]
     out_f, out_o, out_s, out_c = _clean_all(ctx, [[inv[i] for i in f] for f in faces], owners,
@@ -2836,10 +2839,6 @@ def _loops(ids, srcs):
         stack.append((f[i:j], s[i:j]))
         stack.append((f[:i] + f[j:], s[:i] + s[j:]))
     return loops
-
-
-def _unit_facetons(U: _Unit):
-    return set(U.members)
 
 
 def _t_junctions(ctx, verts, faces, srcs, lines):

@@ -2666,44 +2666,58 @@ def _assemble(ctx: _Context, units: List[_Unit], lines) -> Mesh:
             b = e
         nv += len(uq)
         base += len(U.Va)
-    group_names = sorted({ctx.names[k] for U in units for k in _unit_facetons(U)})
+    group_names = sorted({ctx.names[k] for U in units for k in U.members})
     if not faces:
         return Mesh(np.zeros((0, 3)), [], [], empty=tuple(group_names))
     flat = np.concatenate(arrays)[picks]
     if len(flat) <= 64:  # (every pair compared, as close_pairs does for so few points)
         uniq, inv = _fuse_few(flat.tolist(), merge)
     else:
+        # np.unique(lab, return_inverse=True) without its sort: each cluster's label is its
+        # smallest index, which labels itself; a label's rank counts the labels below it
         lab = clusters(flat, merge)
-        uniq, inverse = np.unique(lab, return_inverse=True)
-        inv = inverse.tolist()
+        head = lab == np.arange(len(lab))
+        uniq = np.flatnonzero(head)
+        inv = (np.cumsum(head) - 1)[lab].tolist()
     verts = flat[uniq]
     vt = [tuple(v) for v in verts.tolist()]
-    out_f, out_o, out_s = _clean_all(ctx, [[inv[i] for i in f] for f in faces], owners, srcs,
-                                     verts, vt)
+    out_f, out_o, out_s, out_c = _clean_all(ctx, [[inv[i] for i in f] for f in faces], owners,
+                                            srcs, verts, vt)
+    cleaned = list(out_f)
     _t_junctions(ctx, verts, out_f, out_s, lines)
-    _merge_coplanar(ctx, vt, out_f, out_o, out_s)
+    # the windings _clean found, for the faces _t_junctions left as they were (it replaces
+    # the lists of those it changes)
+    out_c = [cw if f is g else None for cw, f, g in zip(out_c, out_f, cleaned)]
+    _merge_coplanar(ctx, vt, out_f, out_o, out_s, out_c)
     # canonical order: by owner rank, then by smallest vertex (lexicographic)
     if len(out_f) < 64:  # few faces: plain min and indexing (numpy's cost per call dominates)
         low = [tuple(map(min, zip(*[vt[v] for v in f]))) for f in out_f]
         rank = ctx.rank
         rk = [int(rank[o]) for o in out_o]
     else:
-        low = verts[_padded_ids(out_f)].min(axis=1).tolist()  # each face's smallest corner
+        # each face's smallest corner: the minima of its vertices' rows, face by face
+        L = np.fromiter(map(len, out_f), dtype=np.int64, count=len(out_f))
+        ids = np.fromiter(chain.from_iterable(out_f), dtype=np.int64, count=int(L.sum()))
+        low = np.minimum.reduceat(verts[ids], np.cumsum(L) - L, axis=0).tolist()
         rk = ctx.rank[np.asarray(out_o, dtype=np.int64)].tolist()
-    order = sorted(range(len(out_f)), key=lambda i: (rk[i], tuple(low[i])))
+    # (sorting the keys with the index, which breaks ties as a stable sort does, without a
+    # key function's call per face)
+    order = [i for _, _, i in sorted(zip(rk, low, range(len(out_f))))]
     out_f = [out_f[i] for i in order]
     out_o = [out_o[i] for i in order]
     out_s = [out_s[i] for i in order]
-    used = sorted({v for f in out_f for v in f})
-    re = {v: k for k, v in enumerate(used)}
-    verts = verts[used]
-    out_f = [[re[v] for v in f] for f in out_f]
+    used = {v for f in out_f for v in f}
+    if len(used) < len(verts):  # (else every vertex is used: the numbering stays)
+        used = sorted(used)
+        re = {v: k for k, v in enumerate(used)}
+        verts = verts[used]
+        out_f = [[re[v] for v in f] for f in out_f]
     _orient(verts, out_f, out_s)
     names = [ctx.names[o] for o in out_o]
     present = set(names)
     box = tuple(fi for fi, s in enumerate(out_s) if BOX_SOURCE in s)
     empty = tuple(n for n in group_names if n not in present)
-    return Mesh(verts, [tuple(f) for f in out_f], names, box_faces=box,
+    return Mesh(verts, out_f, names, box_faces=box,  # (Mesh makes the faces tuples of ints)
                 edge_sources=[tuple(s) for s in out_s], empty=empty)
 
 
@@ -2722,13 +2736,14 @@ def _fuse_few(P, radius):
         return uniq.tolist(), inverse.tolist()
     far = 2.0 * radius
     root = list(range(n))
+    joined = False
 
     def find(i):
         while root[i] != i:
             i = root[i]
         return i
 
-    by_x = sorted(range(n), key=lambda i: P[i][0])
+    by_x = sorted(range(n), key=[p[0] for p in P].__getitem__)
     for k, i in enumerate(by_x):
         p0, p1, p2 = P[i]
         for j in by_x[k + 1:]:
@@ -2743,6 +2758,9 @@ def _fuse_few(P, radius):
                         root[b] = a
                     else:
                         root[a] = b
+                    joined = True
+    if not joined:  # (every point its own cluster)
+        return root, list(root)
     lab = [find(i) for i in range(n)]
     uniq = sorted(set(lab))
     at = {v: k for k, v in enumerate(uniq)}
@@ -2750,55 +2768,63 @@ def _fuse_few(P, radius):
 
 
 def _clean_all(ctx, faces, owners, srcs, verts, vt):
-    """_clean of every face (its vertex ids after fusion), in order: (faces, owners, srcs).
+    """_clean of every face (its vertex ids after fusion), in order: (faces, owners, srcs,
+    cws), ``cws`` whether each face runs clockwise about its owner's normal.
 
     Many faces (of 3 vertices or more): the faces with distinct vertices (nearly all) are
     tested at once, the area and perimeter summed edge by edge in the same order
-    (add.accumulate along a row is sequential; the rows padded with zeros), the others
+    (add.accumulate along a row is sequential; the padding adds zeros), the others
     one by one."""
     merge = ctx.merge
-    out_f, out_o, out_s = [], [], []
+    out_f, out_o, out_s, out_c = [], [], [], []
     L = np.fromiter(map(len, faces), dtype=np.int64, count=len(faces))
     if len(faces) < 200 or L.min() < 3:
         for f, o, s in zip(faces, owners, srcs):
-            for ids, ss in _clean(f, s, vt, ctx.Nt[o], merge):
-                out_f.append(ids); out_o.append(o); out_s.append(ss)
-        return out_f, out_o, out_s
+            for ids, ss, cw in _clean(f, s, vt, ctx.Nt[o], merge):
+                out_f.append(ids); out_o.append(o); out_s.append(ss); out_c.append(cw)
+        return out_f, out_o, out_s, out_c
     k = np.arange(int(L.max()))[None, :]
     valid = k < L[:, None]
-    pid = _padded_ids(faces)
+    # the faces' vertex ids, each row padded with the face's first vertex: an edge's end is
+    # then the next in the row (the first after the last), and the padding's edges, with
+    # equal ends, add exactly 0.0 (a1 * a2 - a2 * a1, a length of 0)
+    flat = np.fromiter(chain.from_iterable(faces), dtype=np.int64, count=int(L.sum()))
+    pid = flat[(np.cumsum(L) - L)[:, None] + np.where(valid, k, 0)]
     # a repeated vertex: equal neighbours in the sorted row (the padding made distinct)
     srt = np.sort(np.where(valid, pid, -1 - k), axis=1)
     simple = (~(srt[:, 1:] == srt[:, :-1]).any(axis=1)).tolist()
-    P = verts[pid]
-    Q = verts[pid[np.arange(len(faces))[:, None], np.where(k + 1 < L[:, None], k + 1, 0)]]
-    a0, a1, a2 = P[:, :, 0], P[:, :, 1], P[:, :, 2]
-    b0, b1, b2 = Q[:, :, 0], Q[:, :, 1], Q[:, :, 2]
+    nxt = np.concatenate([pid[:, 1:], pid[:, :1]], axis=1)
+    # (the coordinates one at a time: rows of floats, cheaper than the last axis of 3)
+    a0, a1, a2 = (verts[:, j][pid] for j in range(3))
+    b0, b1, b2 = (verts[:, j][nxt] for j in range(3))
     e0, e1, e2 = b0 - a0, b1 - a1, b2 - a2
 
-    def total(t):  # the row's terms summed left to right, padding adding 0.0
-        return np.add.accumulate(np.where(valid, t, 0.0), axis=1)[:, -1]
+    def total(t):  # the row's terms summed left to right
+        return np.add.accumulate(t, axis=1)[:, -1]
 
     x0 = total(a1 * b2 - a2 * b1)
     x1 = total(a2 * b0 - a0 * b2)
     x2 = total(a0 * b1 - a1 * b0)
     per = total(np.sqrt(e0 * e0 + e1 * e1 + e2 * e2))
     N = ctx.N[np.asarray(owners, dtype=np.int64)]
-    keep = (~(np.abs(0.5 * (x0 * N[:, 0] + x1 * N[:, 1] + x2 * N[:, 2])) <= merge * per)).tolist()
-    for f, o, s, ok, kp in zip(faces, owners, srcs, simple, keep):
+    dot = x0 * N[:, 0] + x1 * N[:, 1] + x2 * N[:, 2]
+    keep = (~(np.abs(0.5 * dot) <= merge * per)).tolist()
+    for f, o, s, ok, kp, cw in zip(faces, owners, srcs, simple, keep, (dot < 0).tolist()):
         if ok:
             if kp:
-                out_f.append(f); out_o.append(o); out_s.append(s)
+                out_f.append(f); out_o.append(o); out_s.append(s); out_c.append(cw)
             continue
-        for ids, ss in _clean(f, s, vt, ctx.Nt[o], merge):
-            out_f.append(ids); out_o.append(o); out_s.append(ss)
-    return out_f, out_o, out_s
+        for ids, ss, cw in _clean(f, s, vt, ctx.Nt[o], merge):
+            out_f.append(ids); out_o.append(o); out_s.append(ss); out_c.append(cw)
+    return out_f, out_o, out_s, out_c
 
 
 def _clean(ids, srcs, vt, normal, merge):
     """A face after vertex fusion: collapsed edges dropped, a face pinched at a repeated
     vertex split into its loops, loops thinner than ``merge`` dropped (as the plain
-    kernel's assembly does). ``normal``: the owner's normal as a tuple of floats."""
+    kernel's assembly does). ``normal``: the owner's normal as a tuple of floats. The
+    loops kept as (ids, srcs, cw), ``cw`` whether the loop runs clockwise about the normal
+    (its area's sign, as _wound finds it)."""
     if len(set(ids)) == len(ids):  # nothing fused here: no collapsed edge, no pinch
         loops = [(ids, srcs)]
     else:
@@ -2818,9 +2844,10 @@ def _clean(ids, srcs, vt, normal, merge):
             x2 += a0 * b1 - a1 * b0
             e0, e1, e2 = b0 - a0, b1 - a1, b2 - a2
             per += math.sqrt(e0 * e0 + e1 * e1 + e2 * e2)
-        if abs(0.5 * (x0 * n0 + x1 * n1 + x2 * n2)) <= merge * per:
+        dot = x0 * n0 + x1 * n1 + x2 * n2
+        if abs(0.5 * dot) <= merge * per:
             continue
-        out.append((f, s))
+        out.append((f, s, dot < 0))
     return out
 
 
@@ -2852,10 +2879,6 @@ def _loops(ids, srcs):
     return loops
 
 
-def _unit_facetons(U: _Unit):
-    return set(U.members)
-
-
 def _t_junctions(ctx, verts, faces, srcs, lines):
     """Insert vertices lying inside edges along the intersection lines (G9). ``lines``:
     chunks (X0, U) of lines x0 + t u, one row per line."""
@@ -2878,17 +2901,44 @@ def _t_junctions(ctx, verts, faces, srcs, lines):
     # the vertices on each line (within tol) and their positions along it, for all lines
     # in a few batches (the same arithmetic as line by line), kept in the lines' order
     found = {}
-    # batches of some 20,000 (line, vertex) pairs: arrays of a few hundred kB, which the
-    # allocator reuses (batches ten times larger were mapped afresh each time, twice as
-    # slow); each line's arithmetic is the same whatever the batch. A batch's lines share
-    # the coordinate j in which their direction is smallest: the offset's j-th component
-    # alone (o_j, as below) already rules out nearly every vertex, since |o_j| > 2 tol
-    # makes D2 >= o_j^2 > tol^2 (a rounded sum of non-negative terms is at least each)
+
+    def record(sel, rows, cols, tv):  # the lines of ``sel`` with three vertices or more
+        b = 0
+        for li, e in zip(sel, np.cumsum(np.bincount(rows, minlength=len(sel))).tolist()):
+            if e - b >= 3:
+                found[li] = (cols[b:e], tv[b:e])
+            b = e
+
+    # the lines along a coordinate axis k (u = e_k exactly, nearly all of them in scenes of
+    # boxes) without the matmul: there T = w_k and the offset is w with its k-th component
+    # zeroed, exactly (u's zeros make zero products and its 1 an exact one, whatever order
+    # or fused multiply-add the matmul uses), so D2 is the sum of the other two squares bit
+    # for bit (adding the zero changes nothing); only a zero T's sign could differ, which
+    # none of the comparisons below sees
+    Uk = U[keep]
+    ax = np.argmax(Uk, axis=1)
+    ax = np.where(((Uk == 0.0).sum(axis=1) == 2) & (Uk.max(axis=1) == 1.0), ax, -1).tolist()
+    by = [None] * 3  # per coordinate: the vertices' order along it and their coordinates
+    for k in range(3):
+        sel = [li for li, a in zip(keep, ax) if a == k]
+        if sel:
+            for c in range(3):
+                if c != k and by[c] is None:
+                    order = np.argsort(verts[:, c], kind="stable")
+                    by[c] = (order, verts[order, c])
+            record(sel, *_axis_hits(verts, X0[sel], k, tol, by))
+    # the other lines in batches of some 20,000 (line, vertex) pairs: arrays of a few
+    # hundred kB, which the allocator reuses (batches ten times larger were mapped afresh
+    # each time, twice as slow); each line's arithmetic is the same whatever the batch. A
+    # batch's lines share the coordinate j in which their direction is smallest: the
+    # offset's j-th component alone (o_j, as below) already rules out nearly every vertex,
+    # since |o_j| > 2 tol makes D2 >= o_j^2 > tol^2 (a rounded sum of non-negative terms
+    # is at least each)
     step = max(1, 20000 // max(1, len(verts)))
-    jmin = np.argmin(np.abs(U[keep]), axis=1).tolist()
+    jmin = np.argmin(np.abs(Uk), axis=1).tolist()
     screen = 2.0 * tol if tol * tol > 1e-280 else np.inf  # (a square that could underflow)
     for jj in range(3):
-        group = [li for li, j in zip(keep, jmin) if j == jj]
+        group = [li for li, j, a in zip(keep, jmin, ax) if j == jj and a < 0]
         for c in range(0, len(group), step):
             sel = group[c:c + step]
             Xs, Us = X0[sel], U[sel]
@@ -2904,12 +2954,7 @@ def _t_junctions(ctx, verts, faces, srcs, lines):
             Wc, tv, Uc = W[rows, cols], T[rows, cols], Us[rows]
             o0, o1, o2 = (Wc[:, j] - tv * Uc[:, j] for j in range(3))
             ok = o0 * o0 + o2 * o2 + o1 * o1 <= tol * tol
-            rows, cols, tv = rows[ok], cols[ok], tv[ok]  # (ascending per line)
-            b = 0
-            for li, e in zip(sel, np.cumsum(np.bincount(rows, minlength=len(sel))).tolist()):
-                if e - b >= 3:
-                    found[li] = (cols[b:e], tv[b:e])
-                b = e
+            record(sel, rows[ok], cols[ok], tv[ok])  # (ascending per line)
     on_lines = [found[li] for li in keep if li in found]
     if not on_lines:
         return
@@ -2973,6 +3018,38 @@ def _t_junctions(ctx, verts, faces, srcs, lines):
             srcs[fi] = new_s
             for v in new_f:  # (a face only gains vertices: once held, held for good)
                 changed_at.setdefault(v, set()).add(fi)
+
+
+def _axis_hits(verts, X, k, tol, by):
+    """The (line, vertex) pairs within ``tol`` for lines x + t e_k (``X``: their points), as
+    _t_junctions tests them (D2 the sum of the squares of the offset's two other
+    components): (rows, cols, t) ascending by line, then by vertex. ``by[c]``: the
+    vertices' order along coordinate c and their coordinates in that order.
+
+    Only the vertices whose c-th coordinate lies in a window about the line's are tested,
+    for the one of the two other coordinates c with fewer of them (found by bisection in
+    the sorted coordinates): a pair within tol has |w_c| <= 2 tol (its square alone is at
+    most tol^2, and 4 tol^2 exceeds that), and the window is wider by 2 tol and by far
+    more than the roundings of w_c and of the window's ends."""
+    best = None
+    for c in ((k + 1) % 3, (k + 2) % 3):
+        order, vc = by[c]
+        # (no window where squares could underflow)
+        w = 4.0 * tol + 1e-12 * np.abs(X[:, c]) if tol * tol > 1e-280 else np.inf
+        lo = np.searchsorted(vc, X[:, c] - w, "left")
+        count = np.searchsorted(vc, X[:, c] + w, "right") - lo
+        if best is None or count.sum() < best[2].sum():
+            best = (order, lo, count)
+    order, lo, count = best
+    rows = np.repeat(np.arange(len(X)), count)
+    cols = order[np.arange(len(rows)) - np.repeat(np.cumsum(count) - count - lo, count)]
+    i, j = (k + 1) % 3, (k + 2) % 3
+    wi = verts[cols, i] - X[rows, i]
+    wj = verts[cols, j] - X[rows, j]
+    ok = wi * wi + wj * wj <= tol * tol
+    key = np.sort(rows[ok] * len(verts) + cols[ok])  # (the window's vertices: in order along c)
+    rows, cols = key // len(verts), key % len(verts)
+    return rows, cols, verts[cols, k] - X[rows, k]
 
 
 def _edge_line_faces(faces, on_lines, nv, tol):
@@ -3046,36 +3123,49 @@ def _first_rows(A: np.ndarray) -> np.ndarray:
     return np.sort(order[lead])
 
 
-def _merge_coplanar(ctx, vt, faces, owners, srcs):
+def _merge_coplanar(ctx, vt, faces, owners, srcs, cws):
     """Merge two faces of one faceton sharing an edge used by no other face, while the
     union stays convex (G9). Faces are removed in place (lists shrink). ``vt``: the
-    vertices as tuples."""
+    vertices as tuples; ``cws``: whether each face runs clockwise about its owner's normal,
+    where known (else None)."""
+    if len(set(owners)) == len(owners):  # no two faces of one faceton: no pair to merge
+        return
     nrm = ctx.Nt  # the owners' normals as tuples
-    failed = set()  # pairs of faces (as they were) whose union is not convex: not retried
+    # pairs of faces (as they were) whose union is not convex: not retried. The faces are
+    # named by numbers, a new one when a face changes: cheaper keys than the faces'
+    # vertices, and the same pairs skipped (two faces equal to a refused pair but named
+    # otherwise would only be refused again: a refusal depends on the vertices alone)
+    failed = set()
+    name = list(range(len(faces)))
+    fresh = len(faces)
     # each face wound counter-clockwise (_wound) when first tried, kept until it changes
     wound: List[Optional[tuple]] = [None] * len(faces)
     while True:
         merged = False
         dead = set()
-        for p, q in _merge_pairs(faces, owners, len(vt)):
+        for p, q, edge in _merge_pairs(faces, owners, len(vt)):
             if p in dead or q in dead:
                 continue
-            fk = (tuple(faces[p]), tuple(faces[q]), owners[p])
+            fk = (name[p], name[q])
             if fk in failed:
                 continue
             n = nrm[owners[p]]
             wa = wound[p]
             if wa is None:
-                wa = wound[p] = _wound(vt, faces[p], srcs[p], n)
+                wa = wound[p] = _wound(vt, faces[p], srcs[p], n, cws[p])
             wb = wound[q]
             if wb is None:
-                wb = wound[q] = _wound(vt, faces[q], srcs[q], n)
-            res = _union(vt, wa, wb, n, ctx.merge)
+                wb = wound[q] = _wound(vt, faces[q], srcs[q], n, cws[q])
+            res = None
+            if not _refused_at(vt, wa[0], wb[0], edge, n, ctx.merge):
+                res = _union(vt, wa, wb, n, ctx.merge)
             if res is None:
                 failed.add(fk)
                 continue
             faces[p], srcs[p] = res
-            wound[p] = None
+            wound[p] = cws[p] = None
+            name[p] = fresh
+            fresh += 1
             dead.add(q)
             merged = True
         if not merged:
@@ -3085,11 +3175,14 @@ def _merge_coplanar(ctx, vt, faces, owners, srcs):
         owners[:] = [owners[i] for i in keep]
         srcs[:] = [srcs[i] for i in keep]
         wound = [wound[i] for i in keep]
+        cws = [cws[i] for i in keep]
+        name = [name[i] for i in keep]
 
 
 def _merge_pairs(faces, owners, nv):
     """The pairs (p, q), p < q, of faces of one faceton sharing an edge used by no other
-    face, in the order of the edges' first use (face by face, edge by edge)."""
+    face, in the order of the edges' first use (face by face, edge by edge), each with
+    that edge: (p, q, (a, b)), a < b."""
     ne = sum(map(len, faces))
     if ne < 400:
         # few edges: a dict of the edges' users (numpy's fixed cost per call would dominate)
@@ -3097,8 +3190,8 @@ def _merge_pairs(faces, owners, nv):
         for fi, f in enumerate(faces):
             for a, b in zip(f, f[1:] + f[:1]):
                 edge_users[(a, b) if a < b else (b, a)].append(fi)
-        return [(p, q) for p, q in (u for u in edge_users.values() if len(u) == 2)
-                if p != q and owners[p] == owners[q]]
+        return [(u[0], u[1], e) for e, u in edge_users.items()
+                if len(u) == 2 and u[0] != u[1] and owners[u[0]] == owners[u[1]]]
     # the same pairs by sorting the edges' keys: each key's users are its first two uses
     # in edge order (stable sort), the pairs ordered by the key's first use
     EL = np.fromiter(map(len, faces), dtype=np.int64, count=len(faces))
@@ -3118,20 +3211,25 @@ def _merge_pairs(faces, owners, nv):
     ow = np.asarray(owners)
     ok = np.flatnonzero((P != Q) & (ow[P] == ow[Q]))
     ok = ok[np.argsort(order[two[ok]], kind="stable")]
-    return list(zip(P[ok].tolist(), Q[ok].tolist()))
+    first = order[two[ok]]
+    return list(zip(P[ok].tolist(), Q[ok].tolist(),
+                    zip(np.minimum(EA, EB)[first].tolist(), np.maximum(EA, EB)[first].tolist())))
 
 
-def _wound(verts, f, s, n):
+def _wound(verts, f, s, n, cw=None):
     """Face ``f`` (edge sources ``s``) wound counter-clockwise about ``n``: the sum of
-    cross(P[k], P[k + 1]) and its dot with n, as _cross and _dot compute them."""
-    n0, n1, n2 = n
-    P = [verts[i] for i in f]
-    x0 = x1 = x2 = 0.0
-    for (a0, a1, a2), (b0, b1, b2) in zip(P, P[1:] + P[:1]):
-        x0 += a1 * b2 - a2 * b1
-        x1 += a2 * b0 - a0 * b2
-        x2 += a0 * b1 - a1 * b0
-    if x0 * n0 + x1 * n1 + x2 * n2 < 0:
+    cross(P[k], P[k + 1]) and its dot with n, as _cross and _dot compute them (unless
+    ``cw`` already tells whether that dot is negative)."""
+    if cw is None:
+        n0, n1, n2 = n
+        P = [verts[i] for i in f]
+        x0 = x1 = x2 = 0.0
+        for (a0, a1, a2), (b0, b1, b2) in zip(P, P[1:] + P[:1]):
+            x0 += a1 * b2 - a2 * b1
+            x1 += a2 * b0 - a0 * b2
+            x2 += a0 * b1 - a1 * b0
+        cw = x0 * n0 + x1 * n1 + x2 * n2 < 0
+    if cw:
         return f[::-1], s[::-1][1:] + s[::-1][:1]
     return list(f), list(s)
 
@@ -3164,14 +3262,9 @@ def _union(verts, a, b, n, tol):
         # first, from their neighbours on a and b (as the union's boundary has them, when
         # a's vertices are distinct; the test of every corner below repeats them)
         i0, il = pos_a[first], pos_a[last]
-        for p, q, r in ((fb[s0 - 1], first, fa[(i0 + 1) % ma]), (fa[il - 1], last, fb[(e + 2) % mb])):
-            (p0, p1, p2), (q0, q1, q2), (r0, r1, r2) = verts[p], verts[q], verts[r]
-            a0, a1, a2 = q0 - p0, q1 - p1, q2 - p2
-            b0, b1, b2 = r0 - q0, r1 - q1, r2 - q2
-            la = math.sqrt(a0 * a0 + a1 * a1 + a2 * a2)
-            lb = math.sqrt(b0 * b0 + b1 * b1 + b2 * b2)
-            if (a1 * b2 - a2 * b1) * n0 + (a2 * b0 - a0 * b2) * n1 + (a0 * b1 - a1 * b0) * n2 < -tol * (la + lb):
-                return None
+        if _turns_right(verts, fb[s0 - 1], first, fa[(i0 + 1) % ma], n, tol) or \
+                _turns_right(verts, fa[il - 1], last, fb[(e + 2) % mb], n, tol):
+            return None
     out, out_s = [], []
     i = pos_a[first]
     while fa[i] != last:
@@ -3200,6 +3293,46 @@ def _union(verts, a, b, n, tol):
             if (e1 * w2 - e2 * w1) * n0 + (e2 * w0 - e0 * w2) * n1 + (e0 * w1 - e1 * w0) * n2 < lim:
                 return None
     return out, out_s
+
+
+def _turns_right(verts, p, q, r, n, tol) -> bool:
+    """Whether the corner p -> q -> r turns right about ``n`` by more than ``tol``, as
+    _union tests the corners of a union (_sub, _norm, _cross and _dot inlined)."""
+    n0, n1, n2 = n
+    (p0, p1, p2), (q0, q1, q2), (r0, r1, r2) = verts[p], verts[q], verts[r]
+    a0, a1, a2 = q0 - p0, q1 - p1, q2 - p2
+    b0, b1, b2 = r0 - q0, r1 - q1, r2 - q2
+    la = math.sqrt(a0 * a0 + a1 * a1 + a2 * a2)
+    lb = math.sqrt(b0 * b0 + b1 * b1 + b2 * b2)
+    return (a1 * b2 - a2 * b1) * n0 + (a2 * b0 - a0 * b2) * n1 + (a0 * b1 - a1 * b0) * n2 < -tol * (la + lb)
+
+
+def _refused_at(verts, fa, fb, edge, n, tol) -> bool:
+    """Whether _union is sure to refuse faces ``fa`` and ``fb`` (wound counter-clockwise,
+    of distinct vertices, as _clean leaves them) that shared ``edge`` (two vertex ids)
+    when the pairs were found: when the edge is still in both, and alone their shared
+    chain, the corners at its ends as _union tests them first (most unions are refused
+    there; this finds them without _union's sets of edges and vertices)."""
+    u, v = edge
+    if u not in fa or v not in fb or v not in fa or u not in fb:
+        return False
+    ma, mb = len(fa), len(fb)
+    i = fa.index(u)
+    if fa[(i + 1) % ma] == v:  # a runs x -> y
+        x, y = u, v
+    elif fa[i - 1] == v:
+        x, y = v, u
+    else:
+        return False
+    j = fb.index(y)
+    if fb[(j + 1) % mb] != x:  # b does not run back along it
+        return False
+    iy, ix = fa.index(y), fa.index(x)
+    before, after = fb[j - 1], fb[(j + 2) % mb]  # b's vertices before y and after x
+    if fa[(iy + 1) % ma] == before or fa[ix - 1] == after:  # the chain goes on
+        return False
+    return _turns_right(verts, before, y, fa[(iy + 1) % ma], n, tol) or \
+        _turns_right(verts, fa[ix - 1], x, after, n, tol)
 
 
 def _orient(verts, faces, srcs):
@@ -3245,27 +3378,25 @@ def _face_neighbours(faces, nv):
     -1, also for an edge used twice by one face), and whether that face runs along it
     the same way: (other, same, start) as lists."""
     ne = sum(map(len, faces))
-    start = [0]
-    for f in faces:
-        start.append(start[-1] + len(f))
+    start = [0, *accumulate(map(len, faces))]
     if ne < 400:
-        # few edges: a dict of the edges' users (numpy's fixed cost per call would dominate)
+        # few edges: a dict of the edges' uses (face, whether it runs from the smaller id)
+        # by key (numpy's fixed cost per call would dominate)
         edge_faces: Dict[tuple, list] = defaultdict(list)
+        edges = []  # (face, key) of every edge, in order
         for fi, f in enumerate(faces):
             for a, b in zip(f, f[1:] + f[:1]):
-                if a < b:
-                    edge_faces[(a, b)].append((fi, True))
-                else:
-                    edge_faces[(b, a)].append((fi, False))
+                key = (a, b) if a < b else (b, a)
+                edges.append((fi, key))
+                edge_faces[key].append((fi, a < b))
         other, same = [], []
-        for fi, f in enumerate(faces):
-            for a, b in zip(f, f[1:] + f[:1]):
-                users = edge_faces[(a, b) if a < b else (b, a)]
-                if len(users) != 2 or users[0][0] == users[1][0]:
-                    other.append(-1); same.append(False)
-                    continue
-                g, gdir = users[1] if users[0][0] == fi else users[0]
-                other.append(g); same.append(gdir == (a < b))
+        for fi, key in edges:
+            users = edge_faces[key]
+            if len(users) != 2 or users[0][0] == users[1][0]:
+                other.append(-1); same.append(False)
+                continue
+            (g, gdir), (h, hdir) = users
+            other.append(h if g == fi else g); same.append(gdir == hdir)
         return other, same, start
     # the same by sorting the edges' keys (stable): an edge used twice pairs its two uses
     EL = np.fromiter(map(len, faces), dtype=np.int64, count=len(faces))
@@ -3304,7 +3435,7 @@ def _shells_inward(verts, faces, flip, comps):
     if not comps:
         return []
     fs = [[faces[fi][::-1] if flip[fi] else faces[fi] for fi in comp] for comp in comps]
-    ntri = [sum(max(len(f) - 2, 0) for f in c) for c in fs]
+    ntri = [sum(map(len, c)) - 2 * len(c) for c in fs]  # (faces of three vertices or more)
     u = 2.0 ** -53
     if sum(ntri) < 64:
         # few triangles: plain floats (numpy's fixed cost per call would dominate)
@@ -3333,14 +3464,14 @@ def _shells_inward(verts, faces, flip, comps):
         j = np.arange(int(nt.sum())) - np.repeat(np.cumsum(nt) - nt, nt)
         i0, i1, i2 = FA[base], FA[base + 1 + j], FA[base + 2 + j]
         ci = np.repeat(np.arange(len(comps)), ntri)
-        P = verts[i0]
-        D, E = verts[i1] - P, verts[i2] - P
-        vol = np.bincount(ci, weights=(np.cross(D, E) * P).sum(axis=1), minlength=len(comps))
-        aD, aE = np.abs(D), np.abs(E)
-        mag = np.bincount(ci, weights=(aD[:, 1] * aE[:, 2] + aD[:, 2] * aE[:, 1]) * np.abs(P[:, 0])
-                          + (aD[:, 2] * aE[:, 0] + aD[:, 0] * aE[:, 2]) * np.abs(P[:, 1])
-                          + (aD[:, 0] * aE[:, 1] + aD[:, 1] * aE[:, 0]) * np.abs(P[:, 2]),
-                          minlength=len(comps))
+        # (coordinates as rows: np.cross and strided columns cost more than the products)
+        P = verts[i0].T
+        D, E = verts[i1].T - P, verts[i2].T - P
+        vol = np.bincount(ci, weights=(D[1] * E[2] - D[2] * E[1]) * P[0] + (D[2] * E[0] - D[0] * E[2]) * P[1]
+                          + (D[0] * E[1] - D[1] * E[0]) * P[2], minlength=len(comps))
+        aD, aE, aP = np.abs(D), np.abs(E), np.abs(P)
+        mag = np.bincount(ci, weights=(aD[1] * aE[2] + aD[2] * aE[1]) * aP[0] + (aD[2] * aE[0] + aD[0] * aE[2]) * aP[1]
+                          + (aD[0] * aE[1] + aD[1] * aE[0]) * aP[2], minlength=len(comps))
         est = zip(vol.tolist(), mag.tolist())
     out = []
     for c, nt, (vol, mag) in zip(fs, ntri, est):

@@ -1255,11 +1255,27 @@ class _Pieces:
         piece is skipped as soon as its box misses S or lies on one side of the plane.
         The tests of :meth:`_entered` are inlined (plain Python on a few vertices, where a
         call per piece costs as much as the arithmetic), the entering test in one pass
-        (:func:`_enters`)."""
+        (:func:`_enters`).
+
+        Once the face's starting piece is split, the box test is tighter along the axes
+        lying in the face's plane (``fn[j] == 0``): S enters a piece only at points at least
+        ``merge`` inside every edge (:func:`_enters`), and such a point's coordinate j (kept
+        by the projection onto the plane) lies ``merge`` inside the piece's extent in j, and
+        within S's extent (``slo + merge``, ``shi - merge``): so S's grown box must overlap
+        the piece's box by ``2 merge`` there; ``1.5 merge`` is tested, leaving room for
+        rounding. It rejects early (before the vertex distances) the pieces that S only
+        touches along their side, where :func:`_enters` would say no (a third of its calls).
+        The boxes must hold their pieces' vertices: those of the pieces made by splits do
+        (made from their vertices), the starting piece's comes from the unit's (made before
+        the previous pair's _insert_breaks added vertices up to ``merge`` off an edge: it
+        may be short by that), so the test waits for the first split."""
         eps, merge = self.ctx.eps, self.ctx.merge
         half = 0.5 * eps
         cuts, cn, cd, slo, shi, cut_src = self.cuts, self.cn, self.cd, self.slo, self.shi, self.cut_src
         box, pieces, split, V = self.box, self.pieces, self._split, self.V
+        m15 = 1.5 * merge
+        in0, in1, in2 = fn[0] == 0.0, fn[1] == 0.0, fn[2] == 0.0  # the axes in the face's plane
+        exact = False  # the face's pieces all come from splits (their boxes are exact)
         for k in ks:
             c = cuts[k]
             A, B = c.A, c.B
@@ -1270,11 +1286,19 @@ class _Pieces:
             d = cd[k]
             slo0, slo1, slo2 = slo[k]
             shi0, shi1, shi2 = shi[k]
+            if exact:  # (the tighter test along the face's axes)
+                if in0:
+                    slo0, shi0 = slo0 + m15, shi0 - m15
+                if in1:
+                    slo1, shi1 = slo1 + m15, shi1 - m15
+                if in2:
+                    slo2, shi2 = slo2 + m15, shi2 - m15
             a0, a1, a2 = 0.5 * abs(n0), 0.5 * abs(n1), 0.5 * abs(n2)
             out = []
             for pi in by_face[fi]:
                 (l0, l1, l2), (h0, h1, h2) = box[pi]
-                # S can only enter a piece whose bounding box it meets
+                # S can only enter a piece whose bounding box it meets (by 1.5 merge along
+                # the face's axes, once exact)
                 if (l0 > shi0 or l1 > shi1 or l2 > shi2 or
                         h0 < slo0 or h1 < slo1 or h2 < slo2):
                     out.append(pi)
@@ -1307,6 +1331,7 @@ class _Pieces:
                 pieces.append([neg[0], neg[1], neg[2], fi])
                 xs, ys, zs = zip(*[V[i] for i in neg[0]])
                 box.append(((min(xs), min(ys), min(zs)), (max(xs), max(ys), max(zs))))
+                exact = True
             by_face[fi] = out
 
     def _vertex(self, lab, k, a, b, sa, sb, n, d):

@@ -1087,8 +1087,9 @@ class _Pieces:
         by_face: Dict[int, List[int]] = {}
         faces, fsrc = U.faces, U.src
         pieces, box = self.pieces, self.box
-        # the faces' boxes as tuples, converted for the subset only (a unit has many faces)
-        lo_l, hi_l = (U.flo[subset].tolist(), U.fhi[subset].tolist()) if subset else ((), ())
+        # the faces' boxes as tuples, converted for the subset only (a unit has many faces;
+        # rows by take: faster than [] on small arrays)
+        lo_l, hi_l = (U.flo.take(subset, 0).tolist(), U.fhi.take(subset, 0).tolist()) if subset else ((), ())
         for fi, lo, hi in zip(subset, lo_l, hi_l):
             f = faces[fi]
             labs = [("e", a, b) if a < b else ("e", b, a) for a, b in zip(f, f[1:] + f[:1])]

@@ -1089,7 +1089,8 @@ class _Pieces:
         pieces, box = self.pieces, self.box
         # the faces' boxes as tuples, converted for the subset only (a unit has many faces;
         # rows by take: faster than [] on small arrays)
-        lo_l, hi_l = (U.flo.take(subset, 0).tolist(), U.fhi.take(subset, 0).tolist()) if subset else ((), ())
+        lo_l, hi_l = ((U.flo.take(subset, 0).tolist(), U.fhi.take(subset, 0).tolist())
+                      if subset else ((), ()))
         for fi, lo, hi in zip(subset, lo_l, hi_l):
             f = faces[fi]
             labs = [("e", a, b) if a < b else ("e", b, a) for a, b in zip(f, f[1:] + f[:1])]
@@ -1259,17 +1260,18 @@ class _Pieces:
         (:func:`_enters`).
 
         Once the face's starting piece is split, the box test is tighter along the axes
-        lying in the face's plane (``fn[j] == 0``): S enters a piece only at points at least
-        ``merge`` inside every edge (:func:`_enters`), and such a point's coordinate j (kept
-        by the projection onto the plane) lies ``merge`` inside the piece's extent in j, and
-        within S's extent (``slo + merge``, ``shi - merge``): so S's grown box must overlap
-        the piece's box by ``2 merge`` there; ``1.5 merge`` is tested, leaving room for
-        rounding. It rejects early (before the vertex distances) the pieces that S only
-        touches along their side, where :func:`_enters` would say no (a third of its calls).
-        The boxes must hold their pieces' vertices: those of the pieces made by splits do
-        (made from their vertices), the starting piece's comes from the unit's (made before
-        the previous pair's _insert_breaks added vertices up to ``merge`` off an edge: it
-        may be short by that), so the test waits for the first split."""
+        lying in the face's plane (``fn[j] == 0``): S enters a (convex) piece only at points
+        at least ``merge`` inside every edge (:func:`_enters`), and such a point's
+        coordinate j (kept by the projection onto the plane) lies ``merge`` inside the
+        piece's extent in j, and within S's extent (``slo + merge``, ``shi - merge``): so
+        S's grown box must overlap the piece's box by ``2 merge`` there; ``1.5 merge`` is
+        tested, leaving room for rounding. It rejects early (before the vertex distances)
+        the pieces that S only touches along their side, where :func:`_enters` would say no
+        (a third of its calls, the same decisions). The boxes must hold their pieces'
+        vertices: those made by a split do (from the vertices), while the starting piece's
+        is the unit's (made before the previous pair's _insert_breaks added vertices up to
+        ``merge`` off an edge: it may be short by that); a face starts as one piece, so
+        after its first split all its boxes are exact."""
         eps, merge = self.ctx.eps, self.ctx.merge
         half = 0.5 * eps
         cuts, cn, cd, slo, shi, cut_src = self.cuts, self.cn, self.cd, self.slo, self.shi, self.cut_src

@@ -794,30 +794,6 @@ def _bound_node(ctx: _Context, g: Group) -> Mesh:
 # ------------------------------------------------------------------------------------------
 # a pair of units (G5-G8)
 # ------------------------------------------------------------------------------------------
-class _Cut:
-    """The intersection S of face ``fa`` of unit A with face ``fb`` of unit B."""
-
-    __slots__ = ("fa", "fb", "x0", "u", "t0", "t1", "key", "A", "B", "ut")
-
-    def __init__(self, fa, fb, x0, u, t0, t1):
-        t0, t1 = float(t0), float(t1)
-        self.fa, self.fb, self.x0, self.u, self.t0, self.t1 = fa, fb, x0, u, t0, t1
-        base = float(u @ x0)
-        mid = x0 + u * (0.5 * (t0 + t1) - base)
-        self.key = tuple(mid.tolist())
-        self.A = tuple((x0 + u * (t0 - base)).tolist())
-        self.B = tuple((x0 + u * (t1 - base)).tolist())
-        self.ut = tuple(u.tolist())
-
-    @classmethod
-    def made(cls, fa, fb, x0, u, t0, t1, mid, A, B, ut):
-        """A cut whose midpoint, ends and direction (tuples) were computed by the caller."""
-        c = cls.__new__(cls)
-        c.fa, c.fb, c.x0, c.u, c.t0, c.t1 = fa, fb, x0, u, t0, t1
-        c.key, c.A, c.B, c.ut = mid, A, B, ut
-        return c
-
-
 def _padded_ids(faces) -> np.ndarray:
     """Vertex ids of ``faces`` as an (F, cap) array, each face padded with its last vertex."""
     nf = len(faces)
@@ -917,7 +893,7 @@ def _find_cuts(ctx: _Context, A: _Unit, B: _Unit):
     c = np.einsum("ij,ij->i", na, nb)
     det = ln[hit] ** 2  # = 1 - c^2, without the cancellation for nearly parallel planes
     x0 = ((da - db * c) / det)[:, None] * na + ((db - da * c) / det)[:, None] * nb
-    # the cuts' points, as _Cut computes them one by one, for all at once
+    # the cuts' points (midpoint and ends of S: x0 + u (t - u . x0)), for all at once
     uh, th0, th1 = u.take(hit, 0), t0[hit], t1[hit]
     base = np.matmul(uh[:, None, :], x0[:, :, None])[:, 0, 0]  # u @ x0 row by row, as 1-D @
     mid = x0 + uh * (0.5 * (th0 + th1) - base)[:, None]
@@ -996,8 +972,8 @@ class _Found:
     (``face_arr``: A's, B's) and their owners (``owner_arr``, and ``owners`` as lists), a
     point and the direction of each S's line (``x0_arr``, ``ut_arr``), its ends along it
     (``t0_arr``, ``t1_arr``), midpoint and end points; ``contacts`` (G5a). :meth:`cuts`
-    makes the :class:`_Cut` objects of those the pair works with (the shortcut of G6a
-    leaves most of a house's far cuts out)."""
+    gives those the pair works with as :class:`_Cuts` (the shortcut of G6a leaves most of
+    a house's far cuts out)."""
 
     def __init__(self, face_arr, owner_arr, x0, ut, t0, t1, mid, PA, PB, merge, contacts):
         self.face_arr, self.owner_arr = face_arr, owner_arr
@@ -1023,10 +999,12 @@ class _Found:
             x0, ut, mid, PA, PB = (X.take(ix, 0)
                                    for X in (self.x0_arr, self.ut_arr, self._mid, self._PA, self._PB))
             t0, t1 = self.t0_arr[ix], self.t1_arr[ix]
-        # (map and zip run in C: the rows' tuples from the columns' lists, no loop in Python
-        # but the cuts' own making)
-        out = _Cuts(map(_Cut.made, face[0].tolist(), face[1].tolist(), x0, ut, t0.tolist(), t1.tolist(),
-                        *(zip(*X.T.tolist()) for X in (mid, PA, PB, ut))))
+        out = _Cuts()
+        # the per-cut values as columns of Python floats and tuples (zip runs in C: no loop
+        # in Python, and no object per cut)
+        out.fa, out.fb = face[0].tolist(), face[1].tolist()
+        out.t0, out.t1 = t0.tolist(), t1.tolist()
+        out.key, out.A, out.B, out.ut = (list(zip(*X.T.tolist())) for X in (mid, PA, PB, ut))
         out.face_arr, out.owner_arr = face, owner
         out.owners = (owner[0].tolist(), owner[1].tolist()) if idx is not None else self.owners
         out.x0_arr, out.ut_arr, out.t0_arr, out.t1_arr = x0, ut, t0, t1
@@ -1036,17 +1014,24 @@ class _Found:
         return out
 
 
-class _Cuts(list):
-    """The intersections a pair works with (a list of :class:`_Cut`, made by
-    :meth:`_Found.cuts`), with the arrays of :class:`_Found` for them and per cut, as
-    lists: the owners of the two faces (``owners``: A's, B's) and the box of S grown by
-    ``merge`` (``slo``, ``shi``)."""
+class _Cuts:
+    """The intersections S a pair works with (made by :meth:`_Found.cuts`), cut k of each
+    as row k of columns (lists): its faces ``fa`` (of unit A) and ``fb`` (of B), the ends
+    of S along its line's direction ``ut`` (``t0``, ``t1``), its end points ``A``, ``B``
+    and midpoint ``key`` (3-tuples), the owners of the two faces (``owners``: A's, B's) and
+    the box of S grown by ``merge`` (``slo``, ``shi``); and the arrays of :class:`_Found`
+    for them (``face_arr``, ``owner_arr``, ``x0_arr``, ``ut_arr``, ``t0_arr``, ``t1_arr``).
+    Columns rather than an object per cut: a pair's few hundred cuts are made from the
+    arrays in a few C-level calls, and the loops read only the columns they need."""
+
+    def __len__(self):
+        return len(self.t0)
 
 
 class _Pieces:
     """The pieces of one unit's faces after splitting along the cuts (G5)."""
 
-    def __init__(self, ctx: _Context, U: _Unit, cuts: List[_Cut], side: int, other_owner, cut_src,
+    def __init__(self, ctx: _Context, U: _Unit, cuts: _Cuts, side: int, other_owner, cut_src,
                  subset: List[int], contact_lines=None, skip=None, last=None, late=None,
                  drop_late=False, face_order=None):
         """``skip``: faces left out of the pair (passive, G6a): their cuts are not applied;
@@ -1070,7 +1055,7 @@ class _Pieces:
         fc = self.face_cuts
         for f in face_order or ():
             fc[f] = []
-        if cuts:  # each face's cuts (face_arr[side]: c.fa or c.fb of every cut)
+        if cuts:  # each face's cuts (face_arr[side]: fa or fb of every cut)
             if skip is None:
                 for k, f in enumerate(cuts.face_arr[side].tolist()):
                     fc[f].append(k)
@@ -1111,7 +1096,7 @@ class _Pieces:
         else:
             self.pk = []
         owner = U.owner
-        ckey = [c.key for c in cuts].__getitem__
+        ckey = cuts.key.__getitem__
         Nt = ctx.Nt  # the owners' normals as tuples (N.tolist() rows)
         if late:
             pk = self.pk
@@ -1274,14 +1259,14 @@ class _Pieces:
         after its first split all its boxes are exact."""
         eps, merge = self.ctx.eps, self.ctx.merge
         half = 0.5 * eps
-        cuts, cn, cd, slo, shi, cut_src = self.cuts, self.cn, self.cd, self.slo, self.shi, self.cut_src
+        cn, cd, slo, shi, cut_src = self.cn, self.cd, self.slo, self.shi, self.cut_src
+        ends_a, ends_b = self.cuts.A, self.cuts.B
         box, pieces, split, V = self.box, self.pieces, self._split, self.V
         m15 = 1.5 * merge
         in0, in1, in2 = fn[0] == 0.0, fn[1] == 0.0, fn[2] == 0.0  # the axes in the face's plane
         exact = False  # the face's pieces all come from splits (their boxes are exact)
         for k in ks:
-            c = cuts[k]
-            A, B = c.A, c.B
+            A, B = ends_a[k], ends_b[k]
             e0, e1, e2 = B[0] - A[0], B[1] - A[1], B[2] - A[2]
             ab = math.sqrt(e0 * e0 + e1 * e1 + e2 * e2)  # _norm(_sub(B, A))
             n = cn[k]
@@ -1408,13 +1393,14 @@ class _Pieces:
         ``edges``: the (piece, edge index) of the cut edges of ``g``, in order."""
         merge = self.ctx.merge
         cuts = self.cuts
-        c = cuts[g[0]]
-        u0, u1, u2 = c.ut
+        T0, T1 = cuts.t0, cuts.t1
+        k = g[0]
+        u0, u1, u2 = cuts.ut[k]
         if len(g) == 1:
-            t0, t1 = c.t0, c.t1
+            t0, t1 = T0[k], T1[k]
             ends = (t0, t1) if t0 <= t1 else (t1, t0)
         else:
-            ends = sorted(t for k in g for t in (cuts[k].t0, cuts[k].t1))
+            ends = sorted(t for k in g for t in (T0[k], T1[k]))
         uniq = []
         for t in ends:
             if not uniq or t - uniq[-1] > merge:
@@ -1483,7 +1469,7 @@ class _Pieces:
                 p, q = V[lab[1]], V[lab[2]]
                 u0, u1, u2 = float(q[0] - p[0]), float(q[1] - p[1]), float(q[2] - p[2])
             else:
-                u0, u1, u2 = cdir[lab[1]] if tag == "c" else cuts[lab[1]].ut
+                u0, u1, u2 = cdir[lab[1]] if tag == "c" else cuts.ut[lab[1]]
             tol = merge * math.sqrt(u0 * u0 + u1 * u1 + u2 * u2)  # (_norm)
             if len(br) == 1:
                 x = br[0]
@@ -1995,7 +1981,7 @@ def _contact_graph(ctx: _Context, pc: "_Pieces", gr: "_Graph", touching: dict, o
     owner = U.owner
     pieces, adj, cuts = pc.pieces, gr.adj, pc.cuts
     N, D = ctx.N, ctx.D
-    partner_face = (lambda c: c.fb) if pc.side == 0 else (lambda c: c.fa)
+    partner_face = cuts.fb if pc.side == 0 else cuts.fa  # per cut, the other unit's face
     V = pc.V
 
     def coplanar(o1, o2):
@@ -2029,7 +2015,7 @@ def _contact_graph(ctx: _Context, pc: "_Pieces", gr: "_Graph", touching: dict, o
             if op == oq:  # (b)
                 if bar is not None:
                     keep = tuple(k for k in bar if reaches(
-                        [other.V[i] for i in other.faces[partner_face(cuts[k])]], pl, cut_side))
+                        [other.V[i] for i in other.faces[partner_face[k]]], pl, cut_side))
                     if keep != bar:
                         set_bar(q, entry, keep or None)
                 continue
@@ -2046,17 +2032,17 @@ def _contact_graph(ctx: _Context, pc: "_Pieces", gr: "_Graph", touching: dict, o
             pa, pb = V[a], V[b]
             ks, ts = [], []
             for k in pc.face_cuts.get(pieces[p][3], ()):
-                c = cuts[k]
-                if not coplanar(other.owner[partner_face(c)], oq):
+                if not coplanar(other.owner[partner_face[k]], oq):
                     continue
-                if _off_segment2(c.A, c.B, pa) > merge * merge or _off_segment2(c.A, c.B, pb) > merge * merge:
+                A, B, u, t0, t1 = cuts.A[k], cuts.B[k], cuts.ut[k], cuts.t0[k], cuts.t1[k]
+                if _off_segment2(A, B, pa) > merge * merge or _off_segment2(A, B, pb) > merge * merge:
                     continue
-                ta, tb = _dot(pa, c.ut), _dot(pb, c.ut)
+                ta, tb = _dot(pa, u), _dot(pb, u)
                 lo, hi = min(ta, tb), max(ta, tb)
-                if min(hi, c.t1) - max(lo, c.t0) <= merge:
+                if min(hi, t1) - max(lo, t0) <= merge:
                     continue
                 ts.append(k)
-                if lo >= c.t0 - merge and hi <= c.t1 + merge:
+                if lo >= t0 - merge and hi <= t1 + merge:
                     ks.append(k)
             if ts:
                 gr.touch[q] = sorted(set(gr.touch[q]) | set(ts))
@@ -2128,7 +2114,7 @@ class _Graph:
                     planes[key // no] = [pl]
                 else:
                     fl.append(pl)
-            seg = [c.ut + (c.t0, c.t1) for c in cuts]  # per cut: S's direction and span on it
+            seg = [u + (t0, t1) for u, t0, t1 in zip(cuts.ut, cuts.t0, cuts.t1)]  # S's direction, span
         met: Dict[int, tuple] = {}  # edge key -> (the cuts it was tested with, those it overlaps)
         cent = []
         for pi, pce in enumerate(pieces):

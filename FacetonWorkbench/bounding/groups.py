@@ -167,7 +167,7 @@ import math
 import time
 from collections import defaultdict
 from contextlib import contextmanager
-from itertools import accumulate, chain
+from itertools import accumulate, chain, filterfalse
 from operator import gt
 from dataclasses import dataclass, field
 from typing import Dict, List, Optional, Sequence
@@ -512,9 +512,10 @@ class _Unit:
         self._closed0 = None
 
     def set_mesh(self, V, faces, owner, src, boxes=None, Va=None, comp=None):
-        """Install a mesh; ``boxes`` (per-face lo, hi arrays), ``Va`` (``V`` as an array)
-        and ``comp`` (the faces' connected components, as :attr:`comp` gives them) when
-        the caller has them."""
+        """Install a mesh; ``boxes`` (per-face lo, hi arrays) and ``Va`` (``V`` as an array)
+        when the caller has them; ``comp``: a function giving the faces' connected
+        components (as :attr:`comp` gives them, or None for "from the whole mesh"), called
+        when they are first asked for."""
         self.V = V if (V and isinstance(V[0], tuple)) else list(map(tuple, V))
         self.faces, self.owner, self.src = faces, owner, src
         if faces:
@@ -535,7 +536,8 @@ class _Unit:
         self.hi = hi.max(axis=0) if len(hi) else np.full(3, -np.inf)
         # the box as lists, its top grown by merge (for the first test of _find_cuts)
         self.reach = (self.lo.tolist(), (self.hi + self.ctx.merge).tolist())
-        self._comp = comp
+        self._comp = None
+        self._comp_of = comp
         self._members = None
 
     def inward(self, ids, pts, n):
@@ -559,6 +561,8 @@ class _Unit:
     def comp(self) -> List[int]:
         """Connected component (through shared edges) of each face, computed once per mesh
         (labels only tell the components apart)."""
+        if self._comp is None and self._comp_of is not None:
+            self._comp, self._comp_of = self._comp_of(), None
         if self._comp is None:
             faces = self.faces
             nf = len(faces)
@@ -2589,13 +2593,14 @@ def _rebuild(U: _Unit, pc: _Pieces, keep, whole=frozenset()):
     faces, and the faces ``whole`` left as they were, G6a) and the pieces reached by the
     propagation. Vertex ids stay (new vertices were appended), so the untouched faces are
     reused as they are; unused vertices are left to the assembly."""
-    inside = set(pc.subset) - set(whole)
-    rest = [fi for fi in range(len(U.faces)) if fi not in inside]
-    faces = [U.faces[fi] for fi in rest]
-    owner = [U.owner[fi] for fi in rest]
-    src = [U.src[fi] for fi in rest]
-    lo = [U.flo[rest]] if rest else []
-    hi = [U.fhi[rest]] if rest else []
+    inside = set(pc.subset).difference(whole)
+    rest = list(filterfalse(inside.__contains__, range(len(U.faces))))
+    faces = list(map(U.faces.__getitem__, rest))
+    owner = list(map(U.owner.__getitem__, rest))
+    src = list(map(U.src.__getitem__, rest))
+    # (take with an index array: several times faster than indexing with the list)
+    at = np.fromiter(rest, dtype=np.int64, count=len(rest))
+    lo, hi = [U.flo.take(at, 0)], [U.fhi.take(at, 0)]
     plo, phi, origin = [], [], []
     for pi, (ids, labs, srcs, fi) in enumerate(pc.pieces):
         if keep[pi] and fi in inside:
@@ -2605,19 +2610,23 @@ def _rebuild(U: _Unit, pc: _Pieces, keep, whole=frozenset()):
             plo.append(pc.box[pi][0])
             phi.append(pc.box[pi][1])
             origin.append(U.faces[fi])
-    if plo:
-        lo.append(np.array(plo))
-        hi.append(np.array(phi))
+    if plo:  # (fromiter: faster than np.array on a list of tuples, same values)
+        lo.append(np.fromiter(chain.from_iterable(plo), dtype=float, count=3 * len(plo)).reshape(-1, 3))
+        hi.append(np.fromiter(chain.from_iterable(phi), dtype=float, count=3 * len(phi)).reshape(-1, 3))
     # components: the faces left out keep theirs (the touched components are whole ones,
-    # and the new pieces' edges are their faces' edges or new), the kept pieces get theirs
-    comp = None
-    old = U.comp
-    kept = _edge_components(faces[len(rest):], len(U.V), origin)
-    if kept is not None:
+    # and the new pieces' edges are their faces' edges or new), the kept pieces get theirs;
+    # worked out only if the unit is asked for them (most units meet no later pair)
+    old, nv0, new = U.comp, len(U.V), faces[len(rest):]
+
+    def comp():
+        kept = _edge_components(new, nv0, origin)
+        if kept is None:
+            return None
         base = max(old) + 1 if old else 0
-        comp = [old[fi] for fi in rest] + [base + c for c in kept]
-    U.set_mesh(pc.V, faces, owner, src,
-               (np.concatenate(lo), np.concatenate(hi)) if lo else None, pc.vertex_array(), comp)
+        return list(map(old.__getitem__, rest)) + [base + c for c in kept]
+
+    U.set_mesh(pc.V, faces, owner, src, (np.concatenate(lo), np.concatenate(hi)),
+               pc.vertex_array(), comp)
 
 
 # ------------------------------------------------------------------------------------------

@@ -70,8 +70,9 @@ def test_components_carried_over_a_pair_equal_the_whole_mesh(monkeypatch):
 
     def set_mesh(self, V, faces, owner, src, boxes=None, Va=None, comp=None):
         install(self, V, faces, owner, src, boxes, Va, None)
-        if comp is not None:
-            seen.append(_partition(comp) == _partition(self.comp))
+        carried = comp() if comp is not None else None
+        if carried is not None:
+            seen.append(_partition(carried) == _partition(self.comp))
 
     monkeypatch.setattr(G._Unit, "set_mesh", set_mesh)
     for k in range(80):

@@ -523,10 +523,11 @@ class _Unit:
             self.Va = Va
             if boxes is not None:
                 lo, hi = boxes
-            else:  # per face, over its vertices (min and max exact), in one reduceat
-                L = np.fromiter(map(len, faces), dtype=np.int64, count=len(faces))
-                P = Va[np.fromiter(chain.from_iterable(faces), dtype=np.int64, count=int(L.sum()))]
-                starts = np.cumsum(L) - L
+            else:  # per face, over its vertices (min and max exact), in one reduceat (starts
+                # by accumulate and rows by take: cumsum and [] cost more on a unit's few faces)
+                starts = list(accumulate(map(len, faces[:-1]), initial=0))
+                P = Va.take(np.fromiter(chain.from_iterable(faces), dtype=np.int64,
+                                        count=starts[-1] + len(faces[-1])), 0)
                 lo, hi = np.minimum.reduceat(P, starts), np.maximum.reduceat(P, starts)
         else:
             self.Va = np.zeros((0, 3))

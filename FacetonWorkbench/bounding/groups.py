@@ -392,6 +392,18 @@ def _map_facetons(g: Group, fn) -> Group:
 # ------------------------------------------------------------------------------------------
 # context shared by the whole tree (G1)
 # ------------------------------------------------------------------------------------------
+def _row_ids(A: np.ndarray) -> np.ndarray:
+    """Per row of ``A``, the index of its value among the distinct rows in lexicographic
+    order: ``np.unique(A, axis=0, return_inverse=True)[1]``, by one lexsort (np.unique
+    sorts the rows as records, several times slower). Rows compare as numbers there and
+    here (0.0 equals -0.0), so the ids are the same."""
+    order = np.lexsort(A.T[::-1])
+    S = A.take(order, 0)
+    ids = np.zeros(len(A), dtype=np.int64)
+    ids[order[1:]] = np.cumsum((S[1:] != S[:-1]).any(axis=1))
+    return ids
+
+
 class _Context:
     def __init__(self, root: Group, ground: float, margin):
         fs = root.facetons()
@@ -406,9 +418,7 @@ class _Context:
         self.Pt = [tuple(x) for x in self.P.tolist()]  # points and normals as tuples
         self.Nt = [tuple(x) for x in self.N.tolist()]
         # facetons on one plane (normal and offset equal bit for bit) share a plane id
-        _, pid = np.unique(np.concatenate([self.N, self.D[:, None]], axis=1), axis=0,
-                           return_inverse=True)
-        self.plane_id = pid.reshape(-1).astype(np.int64)
+        self.plane_id = _row_ids(np.concatenate([self.N, self.D[:, None]], axis=1))
         self.nplanes = int(self.plane_id.max()) + 1 if len(self.plane_id) else 0
         self.stats = defaultdict(float)
         self._plane_keys = None
@@ -422,7 +432,7 @@ class _Context:
             keys = keys.astype(np.int64)
             self._plane_keys = ([tuple(r) for r in keys.tolist()], self.Nt, self.D.tolist())
             # the same keys as small integers (equal keys, equal codes), for array work
-            self._plane_codes = np.unique(keys, axis=0, return_inverse=True)[1].reshape(-1)
+            self._plane_codes = _row_ids(keys)
         return self._plane_keys
 
     def plane_codes(self) -> np.ndarray:

@@ -167,7 +167,7 @@ import math
 import time
 from collections import defaultdict
 from contextlib import contextmanager
-from itertools import accumulate, chain, filterfalse
+from itertools import accumulate, chain, compress, filterfalse
 from operator import gt
 from dataclasses import dataclass, field
 from typing import Dict, List, Optional, Sequence
@@ -1644,7 +1644,7 @@ def _passive_faces(ctx: _Context, units, cuts):
     hits, sizes = [], []
     for side, U in enumerate(units):
         comp, members = U.comp, _members(U)
-        hit = {comp[f] for f in cuts.face_arr[side].tolist()}
+        hit = set(map(comp.__getitem__, cuts.face_arr[side].tolist()))
         hits.append(hit)
         sizes.append(sum(len(members[c]) for c in hit))
     big = 0 if sizes[0] >= sizes[1] else 1
@@ -1693,13 +1693,13 @@ def _trim_pair(ctx: _Context, A: _Unit, B: _Unit, found: "_Found", passive, t1, 
     late = None
     if info is not None:
         fa = found.face_arr[info[0]].tolist()
-        late = frozenset(k for k, f in enumerate(fa) if f in info[1])
+        late = frozenset(compress(range(len(fa)), map(info[1].__contains__, fa)))
     # only the connected components that an intersection touches can change: the others
     # keep every face (they are seeded, G6), so they are left out of the work
     subsets = []
     for side, U in enumerate(units):
         comp = U.comp
-        hit = {comp[f] for f in found.face_arr[side].tolist()}
+        hit = set(map(comp.__getitem__, found.face_arr[side].tolist()))
         hit.update(comp[fc[side]] for fc in contacts)
         subsets.append(_faces_of(U, hit))
     dropped = order = cuts = None
@@ -1715,9 +1715,9 @@ def _trim_pair(ctx: _Context, A: _Unit, B: _Unit, found: "_Found", passive, t1, 
         dropped = [(faces[k], found.owners[passive[0]][k]) for k in out]
         if out and not _seam_faces(units[other_side], {faces[k] for k in out}):
             gone = set(out)
-            keep = [k for k in range(len(found)) if k not in gone]
-            new = {k: i for i, k in enumerate(keep)}
-            late = frozenset(new[k] for k in late if k in new)
+            keep = list(filterfalse(gone.__contains__, range(len(found))))
+            new = dict(zip(keep, range(len(keep))))
+            late = frozenset(map(new.__getitem__, late.difference(gone)))
             order = list(dict.fromkeys(faces))
             cuts = found.cuts(keep)
             st["late_cuts_left_out"] += len(out)
@@ -1729,7 +1729,7 @@ def _trim_pair(ctx: _Context, A: _Unit, B: _Unit, found: "_Found", passive, t1, 
         subset = subsets[side]
         last = None
         if passive is not None and passive[0] == side:
-            subset = [fi for fi in subset if fi not in passive[1]]
+            subset = list(filterfalse(passive[1].__contains__, subset))
         elif quiet is not None and quiet[0] == side:
             last = quiet[1]
             subset = [fi for fi in subset if fi not in last] + [fi for fi in subset if fi in last]
@@ -1851,16 +1851,11 @@ def _left_whole(U: _Unit, pc: _Pieces, keep, cut_faces, arrived, contact_faces=(
     intersections the other unit arrived and none of whose faces is in contact with the
     other unit (G6a): they are left as they were, unsplit."""
     comp = U.comp
-    full: Dict[int, bool] = {}
-    for pi, p in enumerate(pc.pieces):
-        c = comp[p[3]]
-        full[c] = full.get(c, True) and keep[pi]
-    for k, f in enumerate(cut_faces):
-        if k in arrived:
-            full[comp[f]] = False
-    for f in contact_faces:  # the partner's coplanar face ends on the split lines
-        full[comp[f]] = False
-    return {fi for fi in pc.subset if full.get(comp[fi], True)}
+    changed = {comp[p[3]] for p, k in zip(pc.pieces, keep) if not k}  # a piece dropped
+    changed.update(comp[cut_faces[k]] for k in arrived)
+    # (and the faces in contact: the partner's coplanar face ends on the split lines)
+    changed.update(comp[f] for f in contact_faces)
+    return {fi for fi in pc.subset if comp[fi] not in changed}
 
 
 def _contact_pieces(ctx: _Context, units, sides, contacts, outer: int):

@@ -510,7 +510,7 @@ class _Unit:
         self.loose = loose
         self.kernels = sorted(kernels, key=lambda i: int(ctx.rank[i]))
         self._inw_cache: Dict[tuple, list] = {}
-        self.kp = ctx.P[self.kernels]
+        self.kp = ctx.P.take(self.kernels, 0)
         self.rank = int(ctx.rank[self.kernels[0]])
         self.set_mesh(mesh.vertices.tolist(), [list(f) for f in mesh.faces],
                       [ctx.index[o] for o in mesh.owners],
@@ -681,12 +681,13 @@ def _unit_distances(units: List[_Unit]) -> List[List[float]]:
     (numpy's per-call cost), with each squared distance summed by einsum as for the two
     units alone and the same min and sqrt (exact, and correctly rounded): the same bits."""
     K = np.concatenate([u.kp for u in units])
-    first = np.cumsum([0] + [len(u.kp) for u in units])
+    first = list(accumulate((len(u.kp) for u in units), initial=0))  # (no cumsum: its cost)
     out = []
     for a in range(len(units) - 1):
         d = units[a].kp[:, None, :] - K[None, first[a + 1]:, :]
         near = np.einsum("ijk,ijk->ij", d, d).min(axis=0)
-        out.append(np.sqrt(np.minimum.reduceat(near, first[a + 1:-1] - first[a + 1])).tolist())
+        starts = [f - first[a + 1] for f in first[a + 1:-1]]  # of each later unit in near
+        out.append(np.sqrt(np.minimum.reduceat(near, starts)).tolist())
     return out
 
 

@@ -791,13 +791,16 @@ def _bound_node(ctx: _Context, g: Group) -> Mesh:
     if len(units) == 1:
         mesh = only  # one child: its mesh is the group's mesh, unchanged
     else:
-        pairs = []
-        for a, dist in enumerate(_unit_distances(units)):
-            for b, x in enumerate(dist, a + 1):
-                pairs.append((int(round(x / ctx.quantum)), units[a].rank, units[b].rank, a, b))
-        pairs.sort()
+        pairs = [(0, 1)]  # two units (most groups): one pair, no distances to order it by
+        if len(units) > 2:
+            order = []
+            for a, dist in enumerate(_unit_distances(units)):
+                for b, x in enumerate(dist, a + 1):
+                    order.append((int(round(x / ctx.quantum)), units[a].rank, units[b].rank, a, b))
+            order.sort()
+            pairs = [(a, b) for _, _, _, a, b in order]
         lines = []
-        for _, _, _, a, b in pairs:
+        for a, b in pairs:
             ctx.stats["unit_pairs"] += 1
             _bound_pair(ctx, units[a], units[b], lines)
         ta = time.perf_counter()

@@ -2621,11 +2621,12 @@ def _rebuild(U: _Unit, pc: _Pieces, keep, whole=frozenset()):
             phi.append(pc.box[pi][1])
             origin.append(U.faces[fi])
     if plo:  # (fromiter: faster than np.array on a list of tuples, same values)
-        lo.append(np.fromiter(chain.from_iterable(plo), dtype=float, count=3 * len(plo)).reshape(-1, 3))
-        hi.append(np.fromiter(chain.from_iterable(phi), dtype=float, count=3 * len(phi)).reshape(-1, 3))
+        n = 3 * len(plo)
+        lo.append(np.fromiter(chain.from_iterable(plo), dtype=float, count=n).reshape(-1, 3))
+        hi.append(np.fromiter(chain.from_iterable(phi), dtype=float, count=n).reshape(-1, 3))
     # components: the faces left out keep theirs (the touched components are whole ones,
     # and the new pieces' edges are their faces' edges or new), the kept pieces get theirs;
-    # worked out only if the unit is asked for them (most units meet no later pair)
+    # worked out only when the unit is asked for them (half the units meet no later pair)
     old, nv0, new = U.comp, len(U.V), faces[len(rest):]
 
     def comp():

@@ -167,7 +167,7 @@ import math
 import time
 from collections import defaultdict
 from contextlib import contextmanager
-from itertools import accumulate, chain
+from itertools import accumulate, chain, compress, filterfalse
 from operator import gt
 from dataclasses import dataclass, field
 from typing import Dict, List, Optional, Sequence
@@ -392,6 +392,18 @@ def _map_facetons(g: Group, fn) -> Group:
 # ------------------------------------------------------------------------------------------
 # context shared by the whole tree (G1)
 # ------------------------------------------------------------------------------------------
+def _row_ids(A: np.ndarray) -> np.ndarray:
+    """Per row of ``A``, the index of its value among the distinct rows in lexicographic
+    order: ``np.unique(A, axis=0, return_inverse=True)[1]``, by one lexsort (np.unique
+    sorts the rows as records, several times slower). Rows compare as numbers there and
+    here (0.0 equals -0.0), so the ids are the same."""
+    order = np.lexsort(A.T[::-1])
+    S = A.take(order, 0)
+    ids = np.zeros(len(A), dtype=np.int64)
+    ids[order[1:]] = np.cumsum((S[1:] != S[:-1]).any(axis=1))
+    return ids
+
+
 class _Context:
     def __init__(self, root: Group, ground: float, margin):
         fs = root.facetons()
@@ -406,9 +418,7 @@ class _Context:
         self.Pt = [tuple(x) for x in self.P.tolist()]  # points and normals as tuples
         self.Nt = [tuple(x) for x in self.N.tolist()]
         # facetons on one plane (normal and offset equal bit for bit) share a plane id
-        _, pid = np.unique(np.concatenate([self.N, self.D[:, None]], axis=1), axis=0,
-                           return_inverse=True)
-        self.plane_id = pid.reshape(-1).astype(np.int64)
+        self.plane_id = _row_ids(np.concatenate([self.N, self.D[:, None]], axis=1))
         self.nplanes = int(self.plane_id.max()) + 1 if len(self.plane_id) else 0
         self.stats = defaultdict(float)
         self._plane_keys = None
@@ -422,7 +432,7 @@ class _Context:
             keys = keys.astype(np.int64)
             self._plane_keys = ([tuple(r) for r in keys.tolist()], self.Nt, self.D.tolist())
             # the same keys as small integers (equal keys, equal codes), for array work
-            self._plane_codes = np.unique(keys, axis=0, return_inverse=True)[1].reshape(-1)
+            self._plane_codes = _row_ids(keys)
         return self._plane_keys
 
     def plane_codes(self) -> np.ndarray:
@@ -500,7 +510,7 @@ class _Unit:
         self.loose = loose
         self.kernels = sorted(kernels, key=lambda i: int(ctx.rank[i]))
         self._inw_cache: Dict[tuple, list] = {}
-        self.kp = ctx.P[self.kernels]
+        self.kp = ctx.P.take(self.kernels, 0)
         self.rank = int(ctx.rank[self.kernels[0]])
         self.set_mesh(mesh.vertices.tolist(), [list(f) for f in mesh.faces],
                       [ctx.index[o] for o in mesh.owners],
@@ -512,9 +522,10 @@ class _Unit:
         self._closed0 = None
 
     def set_mesh(self, V, faces, owner, src, boxes=None, Va=None, comp=None):
-        """Install a mesh; ``boxes`` (per-face lo, hi arrays), ``Va`` (``V`` as an array)
-        and ``comp`` (the faces' connected components, as :attr:`comp` gives them) when
-        the caller has them."""
+        """Install a mesh; ``boxes`` (per-face lo, hi arrays) and ``Va`` (``V`` as an array)
+        when the caller has them; ``comp``: a function giving the faces' connected
+        components (as :attr:`comp` gives them, or None for "from the whole mesh"), called
+        when they are first asked for."""
         self.V = V if (V and isinstance(V[0], tuple)) else list(map(tuple, V))
         self.faces, self.owner, self.src = faces, owner, src
         if faces:
@@ -522,10 +533,11 @@ class _Unit:
             self.Va = Va
             if boxes is not None:
                 lo, hi = boxes
-            else:  # per face, over its vertices (min and max exact), in one reduceat
-                L = np.fromiter(map(len, faces), dtype=np.int64, count=len(faces))
-                P = Va[np.fromiter(chain.from_iterable(faces), dtype=np.int64, count=int(L.sum()))]
-                starts = np.cumsum(L) - L
+            else:  # per face, over its vertices (min and max exact), in one reduceat (starts
+                # by accumulate and rows by take: cumsum and [] cost more on a unit's few faces)
+                starts = list(accumulate(map(len, faces[:-1]), initial=0))
+                P = Va.take(np.fromiter(chain.from_iterable(faces), dtype=np.int64,
+                                        count=starts[-1] + len(faces[-1])), 0)
                 lo, hi = np.minimum.reduceat(P, starts), np.maximum.reduceat(P, starts)
         else:
             self.Va = np.zeros((0, 3))
@@ -535,7 +547,8 @@ class _Unit:
         self.hi = hi.max(axis=0) if len(hi) else np.full(3, -np.inf)
         # the box as lists, its top grown by merge (for the first test of _find_cuts)
         self.reach = (self.lo.tolist(), (self.hi + self.ctx.merge).tolist())
-        self._comp = comp
+        self._comp = None
+        self._comp_of = comp
         self._members = None
 
     def inward(self, ids, pts, n):
@@ -559,6 +572,8 @@ class _Unit:
     def comp(self) -> List[int]:
         """Connected component (through shared edges) of each face, computed once per mesh
         (labels only tell the components apart)."""
+        if self._comp is None and self._comp_of is not None:
+            self._comp, self._comp_of = self._comp_of(), None
         if self._comp is None:
             faces = self.faces
             nf = len(faces)
@@ -666,12 +681,13 @@ def _unit_distances(units: List[_Unit]) -> List[List[float]]:
     (numpy's per-call cost), with each squared distance summed by einsum as for the two
     units alone and the same min and sqrt (exact, and correctly rounded): the same bits."""
     K = np.concatenate([u.kp for u in units])
-    first = np.cumsum([0] + [len(u.kp) for u in units])
+    first = list(accumulate((len(u.kp) for u in units), initial=0))  # (no cumsum: its cost)
     out = []
     for a in range(len(units) - 1):
         d = units[a].kp[:, None, :] - K[None, first[a + 1]:, :]
         near = np.einsum("ijk,ijk->ij", d, d).min(axis=0)
-        out.append(np.sqrt(np.minimum.reduceat(near, first[a + 1:-1] - first[a + 1])).tolist())
+        starts = [f - first[a + 1] for f in first[a + 1:-1]]  # of each later unit in near
+        out.append(np.sqrt(np.minimum.reduceat(near, starts)).tolist())
     return out
 
 
@@ -775,13 +791,16 @@ def _bound_node(ctx: _Context, g: Group) -> Mesh:
     if len(units) == 1:
         mesh = only  # one child: its mesh is the group's mesh, unchanged
     else:
-        pairs = []
-        for a, dist in enumerate(_unit_distances(units)):
-            for b, x in enumerate(dist, a + 1):
-                pairs.append((int(round(x / ctx.quantum)), units[a].rank, units[b].rank, a, b))
-        pairs.sort()
+        pairs = [(0, 1)]  # two units (most groups): one pair, no distances to order it by
+        if len(units) > 2:
+            order = []
+            for a, dist in enumerate(_unit_distances(units)):
+                for b, x in enumerate(dist, a + 1):
+                    order.append((int(round(x / ctx.quantum)), units[a].rank, units[b].rank, a, b))
+            order.sort()
+            pairs = [(a, b) for _, _, _, a, b in order]
         lines = []
-        for _, _, _, a, b in pairs:
+        for a, b in pairs:
             ctx.stats["unit_pairs"] += 1
             _bound_pair(ctx, units[a], units[b], lines)
         ta = time.perf_counter()
@@ -1643,7 +1662,7 @@ def _passive_faces(ctx: _Context, units, cuts):
     hits, sizes = [], []
     for side, U in enumerate(units):
         comp, members = U.comp, _members(U)
-        hit = {comp[f] for f in cuts.face_arr[side].tolist()}
+        hit = set(map(comp.__getitem__, cuts.face_arr[side].tolist()))
         hits.append(hit)
         sizes.append(sum(len(members[c]) for c in hit))
     big = 0 if sizes[0] >= sizes[1] else 1
@@ -1692,13 +1711,13 @@ def _trim_pair(ctx: _Context, A: _Unit, B: _Unit, found: "_Found", passive, t1, 
     late = None
     if info is not None:
         fa = found.face_arr[info[0]].tolist()
-        late = frozenset(k for k, f in enumerate(fa) if f in info[1])
+        late = frozenset(compress(range(len(fa)), map(info[1].__contains__, fa)))
     # only the connected components that an intersection touches can change: the others
     # keep every face (they are seeded, G6), so they are left out of the work
     subsets = []
     for side, U in enumerate(units):
         comp = U.comp
-        hit = {comp[f] for f in found.face_arr[side].tolist()}
+        hit = set(map(comp.__getitem__, found.face_arr[side].tolist()))
         hit.update(comp[fc[side]] for fc in contacts)
         subsets.append(_faces_of(U, hit))
     dropped = order = cuts = None
@@ -1714,9 +1733,9 @@ def _trim_pair(ctx: _Context, A: _Unit, B: _Unit, found: "_Found", passive, t1, 
         dropped = [(faces[k], found.owners[passive[0]][k]) for k in out]
         if out and not _seam_faces(units[other_side], {faces[k] for k in out}):
             gone = set(out)
-            keep = [k for k in range(len(found)) if k not in gone]
-            new = {k: i for i, k in enumerate(keep)}
-            late = frozenset(new[k] for k in late if k in new)
+            keep = list(filterfalse(gone.__contains__, range(len(found))))
+            new = dict(zip(keep, range(len(keep))))
+            late = frozenset(map(new.__getitem__, late.difference(gone)))
             order = list(dict.fromkeys(faces))
             cuts = found.cuts(keep)
             st["late_cuts_left_out"] += len(out)
@@ -1728,7 +1747,7 @@ def _trim_pair(ctx: _Context, A: _Unit, B: _Unit, found: "_Found", passive, t1, 
         subset = subsets[side]
         last = None
         if passive is not None and passive[0] == side:
-            subset = [fi for fi in subset if fi not in passive[1]]
+            subset = list(filterfalse(passive[1].__contains__, subset))
         elif quiet is not None and quiet[0] == side:
             last = quiet[1]
             subset = [fi for fi in subset if fi not in last] + [fi for fi in subset if fi in last]
@@ -1850,16 +1869,11 @@ def _left_whole(U: _Unit, pc: _Pieces, keep, cut_faces, arrived, contact_faces=(
     intersections the other unit arrived and none of whose faces is in contact with the
     other unit (G6a): they are left as they were, unsplit."""
     comp = U.comp
-    full: Dict[int, bool] = {}
-    for pi, p in enumerate(pc.pieces):
-        c = comp[p[3]]
-        full[c] = full.get(c, True) and keep[pi]
-    for k, f in enumerate(cut_faces):
-        if k in arrived:
-            full[comp[f]] = False
-    for f in contact_faces:  # the partner's coplanar face ends on the split lines
-        full[comp[f]] = False
-    return {fi for fi in pc.subset if full.get(comp[fi], True)}
+    changed = {comp[p[3]] for p, k in zip(pc.pieces, keep) if not k}  # a piece dropped
+    changed.update(comp[cut_faces[k]] for k in arrived)
+    # (and the faces in contact: the partner's coplanar face ends on the split lines)
+    changed.update(comp[f] for f in contact_faces)
+    return {fi for fi in pc.subset if comp[fi] not in changed}
 
 
 def _contact_pieces(ctx: _Context, units, sides, contacts, outer: int):
@@ -2603,13 +2617,14 @@ def _rebuild(U: _Unit, pc: _Pieces, keep, whole=frozenset()):
     faces, and the faces ``whole`` left as they were, G6a) and the pieces reached by the
     propagation. Vertex ids stay (new vertices were appended), so the untouched faces are
     reused as they are; unused vertices are left to the assembly."""
-    inside = set(pc.subset) - set(whole)
-    rest = [fi for fi in range(len(U.faces)) if fi not in inside]
-    faces = [U.faces[fi] for fi in rest]
-    owner = [U.owner[fi] for fi in rest]
-    src = [U.src[fi] for fi in rest]
-    lo = [U.flo[rest]] if rest else []
-    hi = [U.fhi[rest]] if rest else []
+    inside = set(pc.subset).difference(whole)
+    rest = list(filterfalse(inside.__contains__, range(len(U.faces))))
+    faces = list(map(U.faces.__getitem__, rest))
+    owner = list(map(U.owner.__getitem__, rest))
+    src = list(map(U.src.__getitem__, rest))
+    # (take with an index array: several times faster than indexing with the list)
+    at = np.fromiter(rest, dtype=np.int64, count=len(rest))
+    lo, hi = [U.flo.take(at, 0)], [U.fhi.take(at, 0)]
     plo, phi, origin = [], [], []
     for pi, (ids, labs, srcs, fi) in enumerate(pc.pieces):
         if keep[pi] and fi in inside:
@@ -2619,19 +2634,24 @@ def _rebuild(U: _Unit, pc: _Pieces, keep, whole=frozenset()):
             plo.append(pc.box[pi][0])
             phi.append(pc.box[pi][1])
             origin.append(U.faces[fi])
-    if plo:
-        lo.append(np.array(plo))
-        hi.append(np.array(phi))
+    if plo:  # (fromiter: faster than np.array on a list of tuples, same values)
+        n = 3 * len(plo)
+        lo.append(np.fromiter(chain.from_iterable(plo), dtype=float, count=n).reshape(-1, 3))
+        hi.append(np.fromiter(chain.from_iterable(phi), dtype=float, count=n).reshape(-1, 3))
     # components: the faces left out keep theirs (the touched components are whole ones,
-    # and the new pieces' edges are their faces' edges or new), the kept pieces get theirs
-    comp = None
-    old = U.comp
-    kept = _edge_components(faces[len(rest):], len(U.V), origin)
-    if kept is not None:
+    # and the new pieces' edges are their faces' edges or new), the kept pieces get theirs;
+    # worked out only when the unit is asked for them (half the units meet no later pair)
+    old, nv0, new = U.comp, len(U.V), faces[len(rest):]
+
+    def comp():
+        kept = _edge_components(new, nv0, origin)
+        if kept is None:
+            return None
         base = max(old) + 1 if old else 0
-        comp = [old[fi] for fi in rest] + [base + c for c in kept]
-    U.set_mesh(pc.V, faces, owner, src,
-               (np.concatenate(lo), np.concatenate(hi)) if lo else None, pc.vertex_array(), comp)
+        return list(map(old.__getitem__, rest)) + [base + c for c in kept]
+
+    U.set_mesh(pc.V, faces, owner, src, (np.concatenate(lo), np.concatenate(hi)),
+               pc.vertex_array(), comp)
 
 
 # ------------------------------------------------------------------------------------------

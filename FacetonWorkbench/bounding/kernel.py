@@ -622,26 +622,31 @@ class ListState(State):
         d = self.off[j]
         si = [-(x * nx + y * ny + z * nz - d) for x, y, z in pi] if side_i < 0 else \
             [x * nx + y * ny + z * nz - d for x, y, z in pi]
-        ci = P.chord(pi, si, ux, uy, uz, eps)
+        # (each chord comes with the clip's vertex pass: most pairs that get this far cut)
+        ci = P.section(pi, self._labels[i], si, j, ux, uy, uz, eps)
         if ci is None:
             return False
         nx, ny, nz = ni
         d = self.off[i]
         sj = [-(x * nx + y * ny + z * nz - d) for x, y, z in pj] if side_j < 0 else \
             [x * nx + y * ny + z * nz - d for x, y, z in pj]
-        cj = P.chord(pj, sj, ux, uy, uz, eps)
+        cj = P.section(pj, self._labels[j], sj, i, ux, uy, uz, eps)
         if cj is None or min(ci[1], cj[1]) - max(ci[0], cj[0]) <= self.s.merge:
             return False
-        a = self._clip(i, pi, si, side_i, j)
-        b = self._clip(j, pj, sj, side_j, i)
+        a = self._clip(i, pi, si, side_i, j, ci[2])
+        b = self._clip(j, pj, sj, side_j, i, cj[2])
         return a or b
 
-    def _clip(self, i, poly, s_i, side, j) -> bool:
-        """:meth:`State._cut` with the side of p_i given and ``s_i`` already signed by it."""
+    def _clip(self, i, poly, s_i, side, j, cut) -> bool:
+        """:meth:`State._cut` with the side of p_i given and ``s_i`` already signed by it;
+        ``cut``: :func:`polygon.section`'s clip of it (None: clip it here)."""
         eps = self.s.eps
         if abs(side) <= eps or min(s_i) >= -eps:
             return False  # no side, or already on its side
-        self._store(i, *P.clip(poly, self._labels[i], s_i, j, eps, self.s.merge))
+        if cut is None:
+            self._store(i, *P.clip(poly, self._labels[i], s_i, j, eps, self.s.merge))
+        else:
+            self._store(i, *P.fuse(cut, self.s.merge))
         return True
 
     def run(self, ii, jj, dist, stats):

@@ -61,6 +61,70 @@ def chord(poly, s, ux, uy, uz, eps):
     return t0, t1
 
 
+def section(poly, labels, s, new_label, ux, uy, uz, eps):
+    """:func:`chord` and the vertex pass of :func:`clip` in one walk round the polygon,
+    for the kernel's loop, which clips a polygon right after finding its chord.
+
+    Returns None where :func:`chord` does, else ``(t0, t1, cut)``: ``cut`` is what
+    :func:`fuse` turns into ``clip(poly, labels, s, new_label, eps, merge)``, or None for
+    a polygon of :data:`LONG` or more vertices (clipped by slicing: call :func:`clip`).
+    The chord's crossing points are the clip's new vertices, computed once: the same
+    products in the same order, so the same bits as the two functions apart.
+    """
+    if min(s) > eps or max(s) < -eps:
+        return None  # wholly on one side (the common miss, decided without the loop)
+    m = len(poly)
+    if m >= LONG:
+        c = chord(poly, s, ux, uy, uz, eps)
+        return None if c is None else (c[0], c[1], None)
+    t0 = math.inf
+    t1 = -math.inf
+    out = []
+    lab = []
+    new = []  # as in _clip_loop
+    for k in range(m):
+        a = poly[k]
+        sa = s[k]
+        sb = s[k + 1 - m]
+        if sa >= -eps:
+            out.append(a)
+            lab.append(labels[k] if sb >= -eps or sa > eps else new_label)
+            if sa <= eps:  # on the plane: a point of the chord
+                t = a[0] * ux + a[1] * uy + a[2] * uz
+                if t < t0:
+                    t0 = t
+                if t > t1:
+                    t1 = t
+                continue
+        else:
+            new.append(len(out) - 1)
+        if (sa > eps and sb < -eps) or (sa < -eps and sb > eps):
+            b = poly[k + 1 - m]
+            w = sa / (sa - sb)
+            x = (a[0] + (b[0] - a[0]) * w, a[1] + (b[1] - a[1]) * w, a[2] + (b[2] - a[2]) * w)
+            t = x[0] * ux + x[1] * uy + x[2] * uz
+            if t < t0:
+                t0 = t
+            if t > t1:
+                t1 = t
+            new.append(len(out) - 1)
+            new.append(len(out))
+            out.append(x)
+            lab.append(new_label if sa > eps else labels[k])
+    if t0 > t1:
+        return None
+    return t0, t1, (out, lab, new)
+
+
+def fuse(cut, merge):
+    """The clip from :func:`section`'s ``cut``: its vertices with the new neighbours
+    closer than ``merge`` fused, as :func:`_clip_loop` ends."""
+    out, lab, new = cut
+    if len(out) < 2:
+        return out, lab
+    return _fuse_new(out, lab, new, merge)
+
+
 def clip(poly, labels, s, new_label, eps, merge):
     """Keep the part where ``s >= -eps`` (Sutherland-Hodgman); the new edge gets ``new_label``.
 

@@ -86,31 +86,40 @@ def section(poly, labels, s, new_label, ux, uy, uz, eps):
         a = poly[k]
         sa = s[k]
         sb = s[k + 1 - m]
-        if sa >= -eps:
+        # (the loop's tests regrouped by the side of the vertex)
+        if sa > eps:
             out.append(a)
-            lab.append(labels[k] if sb >= -eps or sa > eps else new_label)
-            if sa <= eps:  # on the plane: a point of the chord
-                t = a[0] * ux + a[1] * uy + a[2] * uz
-                if t < t0:
-                    t0 = t
-                if t > t1:
-                    t1 = t
+            lab.append(labels[k])
+            if sb >= -eps:
                 continue
-        else:
-            new.append(len(out) - 1)
-        if (sa > eps and sb < -eps) or (sa < -eps and sb > eps):
-            b = poly[k + 1 - m]
-            w = sa / (sa - sb)
-            x = (a[0] + (b[0] - a[0]) * w, a[1] + (b[1] - a[1]) * w, a[2] + (b[2] - a[2]) * w)
-            t = x[0] * ux + x[1] * uy + x[2] * uz
+            xlab = new_label
+        elif sa >= -eps:  # on the plane: kept, and a point of the chord
+            out.append(a)
+            lab.append(labels[k] if sb >= -eps else new_label)
+            t = a[0] * ux + a[1] * uy + a[2] * uz
             if t < t0:
                 t0 = t
             if t > t1:
                 t1 = t
-            new.append(len(out) - 1)
-            new.append(len(out))
-            out.append(x)
-            lab.append(new_label if sa > eps else labels[k])
+            continue
+        else:
+            new.append(len(out) - 1)  # a dropped vertex: its neighbours meet
+            if sb <= eps:
+                continue
+            xlab = labels[k]
+        # the edge crosses the plane: its crossing point is kept, and is on the chord
+        b = poly[k + 1 - m]
+        w = sa / (sa - sb)
+        x = (a[0] + (b[0] - a[0]) * w, a[1] + (b[1] - a[1]) * w, a[2] + (b[2] - a[2]) * w)
+        t = x[0] * ux + x[1] * uy + x[2] * uz
+        if t < t0:
+            t0 = t
+        if t > t1:
+            t1 = t
+        new.append(len(out) - 1)
+        new.append(len(out))
+        out.append(x)
+        lab.append(xlab)
     if t0 > t1:
         return None
     return t0, t1, (out, lab, new)

@@ -276,14 +276,17 @@ def _t_candidates(setup, verts, faces, flabels, owners_idx):
     owner = np.repeat(np.arange(len(a)), cnt)
     pos = np.arange(int(cnt.sum())) - np.repeat(np.cumsum(cnt) - cnt, cnt) + np.repeat(starts[b], cnt)
     cf, cv = a[owner], fv_vert[pos]
-    o = np.asarray(owners_idx, dtype=np.int64)[cf]
-    on = np.abs(np.einsum("ij,ij->i", verts[cv], setup.N[o]) - setup.D[o]) <= setup.merge
-    cf, cv = cf[on], cv[on]
-    key = _unique(cf * len(verts) + cv)
-    # not one of the face's own corners (np.isin, by a binary search in the sorted corners)
+    # not one of the face's own corners (np.isin, by a binary search in the sorted corners):
+    # tested first, as faces that bound each other share most of their corners
+    key = cf * len(verts) + cv
     own = np.sort(fv_face * len(verts) + fv_vert)
     at = np.minimum(np.searchsorted(own, key), len(own) - 1)
-    key = key[own[at] != key]
+    other_corner = own[at] != key
+    key, cv = key[other_corner], cv[other_corner]
+    o = np.asarray(owners_idx, dtype=np.int64)[cf[other_corner]]
+    on = np.abs(np.einsum("ij,ij->i", verts.take(cv, 0), setup.N.take(o, 0)) - setup.D.take(o)) \
+        <= setup.merge
+    key = _unique(key[on])
     return key // len(verts), key % len(verts)
 
 

@@ -82,6 +82,8 @@ def section(poly, labels, s, new_label, ux, uy, uz, eps):
     out = []
     lab = []
     new = []  # as in _clip_loop
+    crossed = 0
+    near = math.inf  # the least s of the kept ends of the crossed edges (see fuse)
     for k in range(m):
         a = poly[k]
         sa = s[k]
@@ -93,7 +95,10 @@ def section(poly, labels, s, new_label, ux, uy, uz, eps):
             if sb >= -eps:
                 continue
             xlab = new_label
+            if sa < near:
+                near = sa
         elif sa >= -eps:  # on the plane: kept, and a point of the chord
+            near = -math.inf
             out.append(a)
             lab.append(labels[k] if sb >= -eps else new_label)
             t = a[0] * ux + a[1] * uy + a[2] * uz
@@ -107,7 +112,10 @@ def section(poly, labels, s, new_label, ux, uy, uz, eps):
             if sb <= eps:
                 continue
             xlab = labels[k]
+            if sb < near:
+                near = sb
         # the edge crosses the plane: its crossing point is kept, and is on the chord
+        crossed += 1
         b = poly[k + 1 - m]
         w = sa / (sa - sb)
         x = (a[0] + (b[0] - a[0]) * w, a[1] + (b[1] - a[1]) * w, a[2] + (b[2] - a[2]) * w)
@@ -122,14 +130,23 @@ def section(poly, labels, s, new_label, ux, uy, uz, eps):
         lab.append(xlab)
     if t0 > t1:
         return None
-    return t0, t1, (out, lab, new)
+    return t0, t1, (out, lab, new, min(near, t1 - t0) if crossed == 2 else -math.inf)
 
 
 def fuse(cut, merge):
     """The clip from :func:`section`'s ``cut``: its vertices with the new neighbours
-    closer than ``merge`` fused, as :func:`_clip_loop` ends."""
-    out, lab, new = cut
-    if len(out) < 2:
+    closer than ``merge`` fused, as :func:`_clip_loop` ends.
+
+    The common clip needs no distances: two edges crossed and no vertex on the plane,
+    that is one run of vertices dropped between the two crossing points. The new
+    neighbours are then each crossing point with the kept end of its edge, at least that
+    end's distance ``s`` from the plane (unit normals) apart, and the two crossing
+    points, at least the chord's length (along the unit ``u``) apart: ``cut``'s last
+    entry, the least of these. When it exceeds ``2 * merge`` (a margin of ``merge``,
+    far above the rounding of the points), :func:`_fuse_new` would find no pair within
+    ``merge`` and return the lists as they are."""
+    out, lab, new, clear = cut
+    if clear > 2.0 * merge or len(out) < 2:
         return out, lab
     return _fuse_new(out, lab, new, merge)
 

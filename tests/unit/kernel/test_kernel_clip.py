@@ -89,3 +89,53 @@ def test_short_polygons_use_the_loop():
     out, lab = P.clip(poly, [1, 2, 3, 4], s, 9, EPS, MERGE)
     assert out == [(0.0, 0.0, 0.0), (0.5, 0.0, 0.0), (0.5, 1.0, 0.0), (0.0, 1.0, 0.0)]
     assert lab == [1, 9, 3, 4]
+
+
+def _short_cases(seed, n):
+    """Short polygons (the kernel's list loop clips them with polygon.section) against
+    planes that cut a cap, pass through a vertex, or pass a few eps or about a merge
+    tolerance off one (the crossing point is then fused with it, or only just not)."""
+    r = random.Random(seed)
+    for _ in range(n):
+        m = r.randint(3, P.LONG - 1)
+        poly = _polygon(r, m)
+        labs = [r.randint(-2, 40) for _ in range(m)]
+        a = r.uniform(0, 2 * math.pi)
+        n = (math.cos(a), math.sin(a) * 0.6, math.sin(a) * 0.8)
+        v = poly[r.randrange(m)]
+        on = v[0] * n[0] + v[1] * n[1] + v[2] * n[2]
+        kind = r.random()
+        if kind < 0.4:
+            d = r.uniform(-900, 900)
+        elif kind < 0.55:
+            d = on
+        elif kind < 0.75:
+            d = on + r.choice((-1, 1)) * r.uniform(2, 50) * EPS
+        else:
+            d = on + r.choice((-1, 1)) * r.uniform(0.5, 4) * MERGE
+        b = r.uniform(0, 2 * math.pi)
+        u = (-math.sin(a) * math.cos(b), math.cos(a) * math.cos(b) * 0.6, math.sin(b))
+        ln = math.sqrt(u[0] ** 2 + u[1] ** 2 + u[2] ** 2)
+        yield poly, labs, P.signed(poly, *n, d), tuple(c / ln for c in u)
+
+
+def test_section_gives_chord_and_clip():
+    """polygon.section is polygon.chord, and polygon.fuse of its cut polygon.clip, bit for
+    bit, both where fuse decides without distances and where it measures them."""
+    decided = measured = 0
+    for poly, labs, s, u in _short_cases(2, 4000):
+        got = P.section(list(poly), list(labs), s, 99, *u, EPS)
+        chord = P.chord(poly, s, *u, EPS)
+        if chord is None:
+            assert got is None
+            continue
+        assert got[:2] == chord
+        if min(s) >= -EPS:
+            continue  # nothing to clip (the kernel does not clip then)
+        cut = got[2]
+        if cut[3] > 2.0 * MERGE:
+            decided += 1
+        else:
+            measured += 1
+        assert P.fuse(cut, MERGE) == P.clip(list(poly), list(labs), s, 99, EPS, MERGE)
+    assert decided > 500 and measured > 500

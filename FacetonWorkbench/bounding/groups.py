@@ -474,7 +474,7 @@ def _plain_batch(ctx: _Context, sets: List[List[Faceton]]) -> List[Mesh]:
         jj.append((offs + b).ravel())
     ii = np.concatenate(ii)
     jj = np.concatenate(jj)
-    diff = setup.P[ii] - setup.P[jj]
+    diff = setup.P.take(ii, 0) - setup.P.take(jj, 0)  # (take: the same rows, quicker)
     dist = np.sqrt(np.einsum("ij,ij->i", diff, diff))
     state.run_bands(ii, jj, dist, np.rint(dist / setup.quantum).astype(np.int64),
                     defaultdict(int))

@@ -66,10 +66,12 @@ def section(poly, labels, s, new_label, ux, uy, uz, eps):
     for the kernel's loop, which clips a polygon right after finding its chord.
 
     Returns None where :func:`chord` does, else ``(t0, t1, cut)``: ``cut`` is what
-    :func:`fuse` turns into ``clip(poly, labels, s, new_label, eps, merge)``, or None for
-    a polygon of :data:`LONG` or more vertices (clipped by slicing: call :func:`clip`).
-    The chord's crossing points are the clip's new vertices, computed once: the same
-    products in the same order, so the same bits as the two functions apart.
+    :func:`fuse` turns into ``clip(poly, labels, s, new_label, eps, merge)`` (the kept
+    vertices and their labels, the new neighbours as in :func:`_clip_loop`, and the
+    clearance :func:`fuse` may decide by), or None for a polygon of :data:`LONG` or more
+    vertices (clipped by slicing: call :func:`clip`). The chord's crossing points are the
+    clip's new vertices, computed once: the same products in the same order, so the same
+    bits as the two functions apart. ``s``: signed distances to a plane with a unit normal.
     """
     if min(s) > eps or max(s) < -eps:
         return None  # wholly on one side (the common miss, decided without the loop)
@@ -98,7 +100,7 @@ def section(poly, labels, s, new_label, ux, uy, uz, eps):
             if sa < near:
                 near = sa
         elif sa >= -eps:  # on the plane: kept, and a point of the chord
-            near = -math.inf
+            near = -math.inf  # (not the case fuse decides without distances)
             out.append(a)
             lab.append(labels[k] if sb >= -eps else new_label)
             t = a[0] * ux + a[1] * uy + a[2] * uz

@@ -623,14 +623,14 @@ class ListState(State):
         si = [-(x * nx + y * ny + z * nz - d) for x, y, z in pi] if side_i < 0 else \
             [x * nx + y * ny + z * nz - d for x, y, z in pi]
         # (each chord comes with the clip's vertex pass: most pairs that get this far cut)
-        ci = P.section(pi, self._labels[i], si, j, ux, uy, uz, eps)
+        ci = P.section(pi, self._labels[i], si, j, ux, uy, uz, eps, self.s.merge)
         if ci is None:
             return False
         nx, ny, nz = ni
         d = self.off[i]
         sj = [-(x * nx + y * ny + z * nz - d) for x, y, z in pj] if side_j < 0 else \
             [x * nx + y * ny + z * nz - d for x, y, z in pj]
-        cj = P.section(pj, self._labels[j], sj, i, ux, uy, uz, eps)
+        cj = P.section(pj, self._labels[j], sj, i, ux, uy, uz, eps, self.s.merge)
         if cj is None or min(ci[1], cj[1]) - max(ci[0], cj[0]) <= self.s.merge:
             return False
         a = self._clip(i, pi, si, side_i, j, ci[2])
@@ -644,9 +644,8 @@ class ListState(State):
         if abs(side) <= eps or min(s_i) >= -eps:
             return False  # no side, or already on its side
         if cut is None:
-            self._store(i, *P.clip(poly, self._labels[i], s_i, j, eps, self.s.merge))
-        else:
-            self._store(i, *P.fuse(cut, self.s.merge))
+            cut = P.clip(poly, self._labels[i], s_i, j, eps, self.s.merge)
+        self._store(i, *cut)
         return True
 
     def run(self, ii, jj, dist, stats):

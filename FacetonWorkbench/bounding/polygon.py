@@ -61,17 +61,24 @@ def chord(poly, s, ux, uy, uz, eps):
     return t0, t1
 
 
-def section(poly, labels, s, new_label, ux, uy, uz, eps):
-    """:func:`chord` and the vertex pass of :func:`clip` in one walk round the polygon,
+def section(poly, labels, s, new_label, ux, uy, uz, eps, merge):
+    """:func:`chord` and, in the common case, :func:`clip`, in one walk round the polygon,
     for the kernel's loop, which clips a polygon right after finding its chord.
 
-    Returns None where :func:`chord` does, else ``(t0, t1, cut)``: ``cut`` is what
-    :func:`fuse` turns into ``clip(poly, labels, s, new_label, eps, merge)`` (the kept
-    vertices and their labels, the new neighbours as in :func:`_clip_loop`, and the
-    clearance :func:`fuse` may decide by), or None for a polygon of :data:`LONG` or more
-    vertices (clipped by slicing: call :func:`clip`). The chord's crossing points are the
-    clip's new vertices, computed once: the same products in the same order, so the same
-    bits as the two functions apart. ``s``: signed distances to a plane with a unit normal.
+    Returns None where :func:`chord` does, else ``(t0, t1, cut)``: ``cut`` is
+    ``clip(poly, labels, s, new_label, eps, merge)``, or None where the caller has to
+    call :func:`clip`: a polygon of :data:`LONG` or more vertices (clipped by slicing),
+    or a clip that may fuse vertices. The chord's crossing points are the clip's new
+    vertices, computed once: the same products in the same order, so the same bits.
+
+    The clip is decided here when two edges are crossed and no vertex lies on the plane:
+    one run of vertices is dropped between the two crossing points, and the clip's new
+    neighbours are each crossing point with the kept end of its edge, at least that
+    end's distance ``s`` from the plane apart (``s``: signed distances to a plane with a
+    unit normal), and the two crossing points, at least the chord's length (along the
+    unit ``u``) apart. When all of these exceed ``2 * merge`` (a margin of ``merge``, far
+    above the rounding of the points), :func:`clip` fuses nothing (:func:`_fuse_new`)
+    and returns the vertices and labels of the walk as they are.
     """
     if min(s) > eps or max(s) < -eps:
         return None  # wholly on one side (the common miss, decided without the loop)
@@ -83,14 +90,13 @@ def section(poly, labels, s, new_label, ux, uy, uz, eps):
     t1 = -math.inf
     out = []
     lab = []
-    new = []  # as in _clip_loop
     crossed = 0
-    near = math.inf  # the least s of the kept ends of the crossed edges (see fuse)
+    near = math.inf  # the least s of the kept ends of the crossed edges
     for k in range(m):
         a = poly[k]
         sa = s[k]
         sb = s[k + 1 - m]
-        # (the loop's tests regrouped by the side of the vertex)
+        # (_clip_loop's tests regrouped by the side of the vertex)
         if sa > eps:
             out.append(a)
             lab.append(labels[k])
@@ -100,7 +106,7 @@ def section(poly, labels, s, new_label, ux, uy, uz, eps):
             if sa < near:
                 near = sa
         elif sa >= -eps:  # on the plane: kept, and a point of the chord
-            near = -math.inf  # (not the case fuse decides without distances)
+            near = -math.inf  # (not the case decided here)
             out.append(a)
             lab.append(labels[k] if sb >= -eps else new_label)
             t = a[0] * ux + a[1] * uy + a[2] * uz
@@ -109,8 +115,7 @@ def section(poly, labels, s, new_label, ux, uy, uz, eps):
             if t > t1:
                 t1 = t
             continue
-        else:
-            new.append(len(out) - 1)  # a dropped vertex: its neighbours meet
+        else:  # dropped
             if sb <= eps:
                 continue
             xlab = labels[k]
@@ -126,31 +131,13 @@ def section(poly, labels, s, new_label, ux, uy, uz, eps):
             t0 = t
         if t > t1:
             t1 = t
-        new.append(len(out) - 1)
-        new.append(len(out))
         out.append(x)
         lab.append(xlab)
     if t0 > t1:
         return None
-    return t0, t1, (out, lab, new, min(near, t1 - t0) if crossed == 2 else -math.inf)
-
-
-def fuse(cut, merge):
-    """The clip from :func:`section`'s ``cut``: its vertices with the new neighbours
-    closer than ``merge`` fused, as :func:`_clip_loop` ends.
-
-    The common clip needs no distances: two edges crossed and no vertex on the plane,
-    that is one run of vertices dropped between the two crossing points. The new
-    neighbours are then each crossing point with the kept end of its edge, at least that
-    end's distance ``s`` from the plane (unit normals) apart, and the two crossing
-    points, at least the chord's length (along the unit ``u``) apart: ``cut``'s last
-    entry, the least of these. When it exceeds ``2 * merge`` (a margin of ``merge``,
-    far above the rounding of the points), :func:`_fuse_new` would find no pair within
-    ``merge`` and return the lists as they are."""
-    out, lab, new, clear = cut
-    if clear > 2.0 * merge or len(out) < 2:
-        return out, lab
-    return _fuse_new(out, lab, new, merge)
+    if crossed == 2 and min(near, t1 - t0) > 2.0 * merge:
+        return t0, t1, (out, lab)
+    return t0, t1, None
 
 
 def clip(poly, labels, s, new_label, eps, merge):

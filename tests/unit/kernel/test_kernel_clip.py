@@ -120,11 +120,11 @@ def _short_cases(seed, n):
 
 
 def test_section_gives_chord_and_clip():
-    """polygon.section is polygon.chord, and polygon.fuse of its cut polygon.clip, bit for
-    bit, both where fuse decides without distances and where it measures them."""
-    decided = measured = 0
+    """polygon.section is polygon.chord and, where it decides the clip, polygon.clip, bit
+    for bit; it leaves the clips that fuse vertices (and some that do not) to clip."""
+    decided = left = fused = 0
     for poly, labs, s, u in _short_cases(2, 4000):
-        got = P.section(list(poly), list(labs), s, 99, *u, EPS)
+        got = P.section(list(poly), list(labs), s, 99, *u, EPS, MERGE)
         chord = P.chord(poly, s, *u, EPS)
         if chord is None:
             assert got is None
@@ -132,10 +132,14 @@ def test_section_gives_chord_and_clip():
         assert got[:2] == chord
         if min(s) >= -EPS:
             continue  # nothing to clip (the kernel does not clip then)
-        cut = got[2]
-        if cut[3] > 2.0 * MERGE:
+        clipped = P.clip(list(poly), list(labs), s, 99, EPS, MERGE)
+        if got[2] is not None:
             decided += 1
+            assert got[2] == clipped
         else:
-            measured += 1
-        assert P.fuse(cut, MERGE) == P.clip(list(poly), list(labs), s, 99, EPS, MERGE)
-    assert decided > 500 and measured > 500
+            left += 1
+            kept = [v for v, x in zip(poly, s) if x >= -EPS]
+            crossings = sum((a > EPS and b < -EPS) or (a < -EPS and b > EPS)
+                            for a, b in zip(s, s[1:] + s[:1]))
+            fused += len(clipped[0]) < len(kept) + crossings
+    assert decided > 1000 and left > 500 and fused > 200

@@ -61,6 +61,85 @@ def chord(poly, s, ux, uy, uz, eps):
     return t0, t1
 
 
+def section(poly, labels, s, new_label, ux, uy, uz, eps, merge):
+    """:func:`chord` and, in the common case, :func:`clip`, in one walk round the polygon,
+    for the kernel's loop, which clips a polygon right after finding its chord.
+
+    Returns None where :func:`chord` does, else ``(t0, t1, cut)``: ``cut`` is
+    ``clip(poly, labels, s, new_label, eps, merge)``, or None where the caller has to
+    call :func:`clip`: a polygon of :data:`LONG` or more vertices (clipped by slicing),
+    or a clip that may fuse vertices. The chord's crossing points are the clip's new
+    vertices, computed once: the same products in the same order, so the same bits.
+
+    The clip is decided here when two edges are crossed and no vertex lies on the plane:
+    one run of vertices is dropped between the two crossing points, and the clip's new
+    neighbours are each crossing point with the kept end of its edge, at least that
+    end's distance ``s`` from the plane apart (``s``: signed distances to a plane with a
+    unit normal), and the two crossing points, at least the chord's length (along the
+    unit ``u``) apart. When all of these exceed ``2 * merge`` (a margin of ``merge``, far
+    above the rounding of the points), :func:`clip` fuses nothing (:func:`_fuse_new`)
+    and returns the vertices and labels of the walk as they are.
+    """
+    if min(s) > eps or max(s) < -eps:
+        return None  # wholly on one side (the common miss, decided without the loop)
+    m = len(poly)
+    if m >= LONG:
+        c = chord(poly, s, ux, uy, uz, eps)
+        return None if c is None else (c[0], c[1], None)
+    t0 = math.inf
+    t1 = -math.inf
+    out = []
+    lab = []
+    crossed = 0
+    near = math.inf  # the least s of the kept ends of the crossed edges
+    for k in range(m):
+        a = poly[k]
+        sa = s[k]
+        sb = s[k + 1 - m]
+        # (_clip_loop's tests regrouped by the side of the vertex)
+        if sa > eps:
+            out.append(a)
+            lab.append(labels[k])
+            if sb >= -eps:
+                continue
+            xlab = new_label
+            if sa < near:
+                near = sa
+        elif sa >= -eps:  # on the plane: kept, and a point of the chord
+            near = -math.inf  # (not the case decided here)
+            out.append(a)
+            lab.append(labels[k] if sb >= -eps else new_label)
+            t = a[0] * ux + a[1] * uy + a[2] * uz
+            if t < t0:
+                t0 = t
+            if t > t1:
+                t1 = t
+            continue
+        else:  # dropped
+            if sb <= eps:
+                continue
+            xlab = labels[k]
+            if sb < near:
+                near = sb
+        # the edge crosses the plane: its crossing point is kept, and is on the chord
+        crossed += 1
+        b = poly[k + 1 - m]
+        w = sa / (sa - sb)
+        x = (a[0] + (b[0] - a[0]) * w, a[1] + (b[1] - a[1]) * w, a[2] + (b[2] - a[2]) * w)
+        t = x[0] * ux + x[1] * uy + x[2] * uz
+        if t < t0:
+            t0 = t
+        if t > t1:
+            t1 = t
+        out.append(x)
+        lab.append(xlab)
+    if t0 > t1:
+        return None
+    if crossed == 2 and min(near, t1 - t0) > 2.0 * merge:
+        return t0, t1, (out, lab)
+    return t0, t1, None
+
+
 def clip(poly, labels, s, new_label, eps, merge):
     """Keep the part where ``s >= -eps`` (Sutherland-Hodgman); the new edge gets ``new_label``.
 

@@ -2745,8 +2745,8 @@ def _assemble(ctx: _Context, units: List[_Unit], lines) -> Mesh:
     present = set(names)
     box = tuple(fi for fi, s in enumerate(out_s) if BOX_SOURCE in s)
     empty = tuple(n for n in group_names if n not in present)
-    return Mesh(verts, out_f, names, box_faces=box,  # (Mesh makes the faces tuples of ints)
-                edge_sources=[tuple(s) for s in out_s], empty=empty)
+    return Mesh._trusted(verts, out_f, names, box_faces=box,  # (it makes the faces tuples)
+                         edge_sources=list(map(tuple, out_s)), empty=empty)
 
 
 def _fuse_few(P, radius):
@@ -2913,14 +2913,14 @@ def _t_junctions(ctx, verts, faces, srcs, lines):
     if not lines:
         return
     tol = ctx.merge
-    # one key per line: lines given twice bit for bit (cuts of one pair of planes) are
-    # dropped first, then lines equal within the tolerances (direction to 1e-9, the foot
-    # of the origin to ``tol``), whichever way their direction points; each time the
-    # first of equal rows is kept, in order
+    # one key per line: lines equal within the tolerances (direction to 1e-9, the foot of
+    # the origin to ``tol``), whichever way their direction points, have one key, and the
+    # first of equal keys is kept, in order. (Lines given twice bit for bit, nine in ten:
+    # the cuts of one pair of planes found by several pairs of units, have one key, so
+    # their first is the row kept: one _first_rows of the keys, on all the rows, keeps
+    # what a first one of the rows' bits, then of the keys, kept)
     X0 = np.concatenate([x for x, _ in lines])
     U = np.concatenate([u for _, u in lines])
-    first = _first_rows(np.hstack([X0, U]))
-    X0, U = X0[first], U[first]
     k = np.argmax(np.abs(U), axis=1)
     U = np.where((U[np.arange(len(U)), k] < 0)[:, None], -U, U)
     ux = np.matmul(U[:, None, :], X0[:, :, None])[:, 0, 0]  # u @ x0, row by row

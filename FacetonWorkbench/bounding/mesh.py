@@ -57,6 +57,22 @@ class Mesh:
         if len(self.faces) != len(self.owners):
             raise ValueError(f"mesh: {len(self.faces)} faces but {len(self.owners)} owners")
 
+    @classmethod
+    def _trusted(cls, vertices, faces, owners, box_faces=(), edge_sources=(), empty=()):
+        """A mesh from parts the kernel built in the right types already: ``vertices`` a
+        float64 (V, 3) array, ``faces`` sequences of Python ints (made tuples), ``owners``
+        strs as many as the faces, ``edge_sources`` tuples of strs. The public constructor's
+        conversions (a ``map(int, ...)`` per face, some 0.3 ms a run over a group tree's
+        meshes) are skipped; the fields are the same."""
+        self = cls.__new__(cls)
+        self.vertices = vertices
+        self.faces = list(map(tuple, faces))
+        self.owners = owners
+        self.box_faces = box_faces
+        self.edge_sources = edge_sources
+        self.empty = empty
+        return self
+
     # -- derived topology ---------------------------------------------------------------
     @cached_property
     def edges(self) -> Dict[Tuple[int, int], List[int]]:

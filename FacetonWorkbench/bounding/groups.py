@@ -2653,49 +2653,20 @@ def _rebuild(U: _Unit, pc: _Pieces, keep, whole=frozenset()):
 # ------------------------------------------------------------------------------------------
 def _assemble(ctx: _Context, units: List[_Unit], lines) -> Mesh:
     merge = ctx.merge
-    # the units' used vertices, numbered in order of first use (unit by unit, face by face):
-    # a dict (in order of insertion) for a unit's first few thousand uses, where numpy's
-    # unique and argsort cost more than the loop; the rows picked from all the units'
-    # vertex arrays at once
-    arrays, picks, faces, owners, srcs = [], [], [], [], []
-    nv = base = 0
+    # the units' used vertices, numbered in order of first use (unit by unit, face by face:
+    # dict.fromkeys keeps the first insertion's order, in one call), their rows picked from
+    # all the units' vertex arrays at once
+    arrays, picks, firsts = [], [], []
+    base = 0
     for U in units:
-        if not U.faces:
-            continue
-        arrays.append(U.Va)
-        n_use = sum(map(len, U.faces))
-        if n_use < 4000:
-            first_use: Dict[int, int] = {}
-            for f in U.faces:
-                for v in f:
-                    if v not in first_use:
-                        first_use[v] = nv + len(first_use)
-            picks.extend([base + v for v in first_use])
-            for f, o, s_ in zip(U.faces, U.owner, U.src):
-                faces.append([first_use[v] for v in f])
-                owners.append(o)
-                srcs.append(list(s_))
-            nv += len(first_use)
+        if U.faces:
+            arrays.append(U.Va)
+            first = list(dict.fromkeys(chain.from_iterable(U.faces)))
+            picks.extend([base + v for v in first])
+            firsts.append((U, first))
             base += len(U.Va)
-            continue
-        flat_ids = np.fromiter(chain.from_iterable(U.faces), dtype=np.int64, count=n_use)
-        uq, first, inv_u = np.unique(flat_ids, return_index=True, return_inverse=True)
-        order_u = np.argsort(first, kind="stable")   # unique ids by first use
-        rank_u = np.empty(len(uq), dtype=np.int64)
-        rank_u[order_u] = np.arange(len(uq))
-        picks.extend((uq[order_u] + base).tolist())
-        new_ids = (rank_u[inv_u.reshape(-1)] + nv).tolist()
-        b = 0
-        for f, o, s_ in zip(U.faces, U.owner, U.src):
-            e = b + len(f)
-            faces.append(new_ids[b:e])
-            owners.append(o)
-            srcs.append(list(s_))
-            b = e
-        nv += len(uq)
-        base += len(U.Va)
     group_names = sorted({ctx.names[k] for U in units for k in U.members})
-    if not faces:
+    if not firsts:
         return Mesh(np.zeros((0, 3)), [], [], empty=tuple(group_names))
     flat = np.concatenate(arrays)[picks]
     if len(flat) <= 64:  # (every pair compared, as close_pairs does for so few points)
@@ -2707,10 +2678,20 @@ def _assemble(ctx: _Context, units: List[_Unit], lines) -> Mesh:
         head = lab == np.arange(len(lab))
         uniq = np.flatnonzero(head)
         inv = (np.cumsum(head) - 1)[lab].tolist()
+    # the faces by their fused vertices (a unit's vertex -> its pick -> its cluster), made
+    # once; the edge sources shared with the units (faces that change get new lists: none
+    # is changed in place)
+    faces, owners, srcs = [], [], []
+    at = 0
+    for U, first in firsts:
+        fused = dict(zip(first, inv[at:at + len(first)]))
+        at += len(first)
+        faces += [[fused[v] for v in f] for f in U.faces]
+        owners += U.owner
+        srcs += U.src
     verts = flat[uniq]
-    vt = [tuple(v) for v in verts.tolist()]
-    out_f, out_o, out_s, out_c = _clean_all(ctx, [[inv[i] for i in f] for f in faces], owners,
-                                            srcs, verts, vt)
+    vt = list(map(tuple, verts.tolist()))
+    out_f, out_o, out_s, out_c = _clean_all(ctx, faces, owners, srcs, verts, vt)
     cleaned = list(out_f)
     _t_junctions(ctx, verts, out_f, out_s, lines)
     # the windings _clean found, for the faces _t_junctions left as they were (it replaces
@@ -2734,7 +2715,7 @@ def _assemble(ctx: _Context, units: List[_Unit], lines) -> Mesh:
     out_f = [out_f[i] for i in order]
     out_o = [out_o[i] for i in order]
     out_s = [out_s[i] for i in order]
-    used = {v for f in out_f for v in f}
+    used = set(chain.from_iterable(out_f))
     if len(used) < len(verts):  # (else every vertex is used: the numbering stays)
         used = sorted(used)
         re = {v: k for k, v in enumerate(used)}

@@ -2697,16 +2697,19 @@ def _assemble(ctx: _Context, units: List[_Unit], lines) -> Mesh:
     # the windings _clean found, for the faces _t_junctions left as they were (it replaces
     # the lists of those it changes)
     out_c = [cw if f is g else None for cw, f, g in zip(out_c, out_f, cleaned)]
-    _merge_coplanar(ctx, vt, out_f, out_o, out_s, out_c)
+    table = _merge_coplanar(ctx, vt, out_f, out_o, out_s, out_c)
     # canonical order: by owner rank, then by smallest vertex (lexicographic)
     if len(out_f) < 64:  # few faces: plain min and indexing (numpy's cost per call dominates)
         low = [tuple(map(min, zip(*[vt[v] for v in f]))) for f in out_f]
         rank = ctx.rank
         rk = [int(rank[o]) for o in out_o]
     else:
-        # each face's smallest corner: the minima of its vertices' rows, face by face
-        L = np.fromiter(map(len, out_f), dtype=np.int64, count=len(out_f))
-        ids = np.fromiter(chain.from_iterable(out_f), dtype=np.int64, count=int(L.sum()))
+        # each face's smallest corner: the minima of its vertices' rows, face by face (the
+        # faces as arrays from the edge table of _merge_coplanar's last pass, on these
+        # faces, else made here: _orient reads it too)
+        if table is None:
+            table = _edge_table(out_f, len(verts))
+        L, ids = table[:2]
         low = np.minimum.reduceat(verts[ids], np.cumsum(L) - L, axis=0).tolist()
         rk = ctx.rank[np.asarray(out_o, dtype=np.int64)].tolist()
     # (sorting the keys with the index, which breaks ties as a stable sort does, without a
@@ -2721,7 +2724,7 @@ def _assemble(ctx: _Context, units: List[_Unit], lines) -> Mesh:
         re = {v: k for k, v in enumerate(used)}
         verts = verts[used]
         out_f = [[re[v] for v in f] for f in out_f]
-    _orient(verts, out_f, out_s)
+    _orient(verts, out_f, out_s, None if table is None else _uses_reordered(table, order))
     names = [ctx.names[o] for o in out_o]
     present = set(names)
     box = tuple(fi for fi, s in enumerate(out_s) if BOX_SOURCE in s)
@@ -3136,9 +3139,10 @@ def _merge_coplanar(ctx, vt, faces, owners, srcs, cws):
     """Merge two faces of one faceton sharing an edge used by no other face, while the
     union stays convex (G9). Faces are removed in place (lists shrink). ``vt``: the
     vertices as tuples; ``cws``: whether each face runs clockwise about its owner's normal,
-    where known (else None)."""
+    where known (else None). Returns the edge table (_edge_table) of the faces left, if
+    the last search for pairs made one."""
     if len(set(owners)) == len(owners):  # no two faces of one faceton: no pair to merge
-        return
+        return None
     nrm = ctx.Nt  # the owners' normals as tuples
     # pairs of faces (as they were) whose union is not convex: not retried. The faces are
     # named by numbers, a new one when a face changes: cheaper keys than the faces'
@@ -3152,7 +3156,8 @@ def _merge_coplanar(ctx, vt, faces, owners, srcs, cws):
     while True:
         merged = False
         dead = set()
-        for p, q, edge in _merge_pairs(faces, owners, len(vt)):
+        pairs, table = _merge_pairs(faces, owners, len(vt))
+        for p, q, edge in pairs:
             if p in dead or q in dead:
                 continue
             fk = (name[p], name[q])
@@ -3178,7 +3183,7 @@ def _merge_coplanar(ctx, vt, faces, owners, srcs, cws):
             dead.add(q)
             merged = True
         if not merged:
-            return
+            return table
         keep = [i for i in range(len(faces)) if i not in dead]
         faces[:] = [faces[i] for i in keep]
         owners[:] = [owners[i] for i in keep]
@@ -3191,7 +3196,7 @@ def _merge_coplanar(ctx, vt, faces, owners, srcs, cws):
 def _merge_pairs(faces, owners, nv):
     """The pairs (p, q), p < q, of faces of one faceton sharing an edge used by no other
     face, in the order of the edges' first use (face by face, edge by edge), each with
-    that edge: (p, q, (a, b)), a < b."""
+    that edge: (p, q, (a, b)), a < b; and the faces' edge table (_edge_table) if made."""
     ne = sum(map(len, faces))
     if ne < 400:
         # few edges: a dict of the edges' users (numpy's fixed cost per call would dominate)
@@ -3200,13 +3205,30 @@ def _merge_pairs(faces, owners, nv):
             for a, b in zip(f, f[1:] + f[:1]):
                 edge_users[(a, b) if a < b else (b, a)].append(fi)
         return [(u[0], u[1], e) for e, u in edge_users.items()
-                if len(u) == 2 and u[0] != u[1] and owners[u[0]] == owners[u[1]]]
-    # the same pairs by sorting the edges' keys: each key's users are its first two uses
-    # in edge order (stable sort), the pairs ordered by the key's first use
-    EL = np.fromiter(map(len, faces), dtype=np.int64, count=len(faces))
+                if len(u) == 2 and u[0] != u[1] and owners[u[0]] == owners[u[1]]], None
+    # each key's users are its first two uses, the pairs ordered by the key's first use
+    table = _edge_table(faces, nv)
+    _, EA, EB, EF, u, w = table
+    P, Q = EF[u], EF[w]
+    ow = np.asarray(owners)
+    ok = np.flatnonzero((P != Q) & (ow[P] == ow[Q]))
+    ok = ok[np.argsort(u[ok], kind="stable")]
+    first = u[ok]
+    pairs = zip(P[ok].tolist(), Q[ok].tolist(),
+                zip(np.minimum(EA, EB)[first].tolist(), np.maximum(EA, EB)[first].tolist()))
+    return list(pairs), table
+
+
+def _edge_table(faces, nv):
+    """Every edge of ``faces`` (face by face, edge by edge) as arrays, and the edges whose
+    key (their ends, unordered) is used exactly twice: (L, EA, EB, EF, u, w), the faces'
+    lengths, each edge's ends and face, and the first and second use of each such key,
+    by sorting the keys stably."""
+    L = np.fromiter(map(len, faces), dtype=np.int64, count=len(faces))
+    ne = int(L.sum())
     EA = np.fromiter(chain.from_iterable(faces), dtype=np.int64, count=ne)
     nxt = np.arange(1, ne + 1)
-    nxt[np.cumsum(EL) - 1] = np.cumsum(EL) - EL
+    nxt[np.cumsum(L) - 1] = np.cumsum(L) - L
     EB = EA[nxt]
     key = np.minimum(EA, EB) * nv + np.maximum(EA, EB)
     order = np.argsort(key, kind="stable")
@@ -3215,14 +3237,24 @@ def _merge_pairs(faces, owners, nv):
     new[1:] = ks[1:] != ks[:-1]
     starts = np.flatnonzero(new)
     two = starts[np.diff(np.append(starts, ne)) == 2]  # the keys used exactly twice
-    EF = np.repeat(np.arange(len(faces)), EL)
-    P, Q = EF[order[two]], EF[order[two + 1]]
-    ow = np.asarray(owners)
-    ok = np.flatnonzero((P != Q) & (ow[P] == ow[Q]))
-    ok = ok[np.argsort(order[two[ok]], kind="stable")]
-    first = order[two[ok]]
-    return list(zip(P[ok].tolist(), Q[ok].tolist(),
-                    zip(np.minimum(EA, EB)[first].tolist(), np.maximum(EA, EB)[first].tolist())))
+    return L, EA, EB, np.repeat(np.arange(len(faces)), L), order[two], order[two + 1]
+
+
+def _uses_reordered(table, order):
+    """What _face_neighbours reads of the edge table ``table`` (_edge_table), for its faces
+    taken in ``order`` (each face's edges move with it) and renumbered by an increasing
+    map (which keeps a < b of every edge): (EF, u, w, fwd), fwd = a < b per edge.
+
+    Some ten numpy calls: cheaper than a table made afresh (its keys' sort above all)."""
+    L, EA, EB, EF, u, w = table
+    rank = np.empty(len(order), dtype=np.int64)
+    rank[order] = np.arange(len(order))
+    Ln = L[order]
+    shift = (np.cumsum(Ln) - Ln)[rank] - (np.cumsum(L) - L)  # per face: its edges' move
+    pos = np.arange(len(EA)) + shift[EF]  # each edge's new place
+    fwd = np.empty(len(EA), dtype=bool)
+    fwd[pos] = EA < EB
+    return np.repeat(np.arange(len(order)), Ln), pos[u], pos[w], fwd
 
 
 def _wound(verts, f, s, n, cw=None):
@@ -3344,9 +3376,10 @@ def _refused_at(verts, fa, fb, edge, n, tol) -> bool:
         _turns_right(verts, fa[ix - 1], x, after, n, tol)
 
 
-def _orient(verts, faces, srcs):
-    """Consistent winding across manifold edges; closed components outwards."""
-    other, same, start = _face_neighbours(faces, len(verts))
+def _orient(verts, faces, srcs, uses=None):
+    """Consistent winding across manifold edges; closed components outwards. ``uses``:
+    the faces' edge uses as _face_neighbours reads them, if known."""
+    other, same, start = _face_neighbours(faces, len(verts), uses)
     flip = [None] * len(faces)
     closed_comps = []
     for seed in range(len(faces)):
@@ -3381,14 +3414,16 @@ def _orient(verts, faces, srcs):
             srcs[fi] = s[::-1][1:] + s[::-1][:1]
 
 
-def _face_neighbours(faces, nv):
+def _face_neighbours(faces, nv, uses=None):
     """For every edge of every face (face by face, edge by edge; face fi's edges at
     ``start[fi]:start[fi + 1]``): the other face using it if exactly two faces do (else
     -1, also for an edge used twice by one face), and whether that face runs along it
-    the same way: (other, same, start) as lists."""
+    the same way: (other, same, start) as lists. ``uses``: (EF, u, w, fwd) of the faces'
+    edge table (each edge's face, the two uses of each key used twice, a < b per edge),
+    if known."""
     ne = sum(map(len, faces))
     start = [0, *accumulate(map(len, faces))]
-    if ne < 400:
+    if uses is None and ne < 400:
         # few edges: a dict of the edges' uses (face, whether it runs from the smaller id)
         # by key (numpy's fixed cost per call would dominate)
         edge_faces: Dict[tuple, list] = defaultdict(list)
@@ -3407,27 +3442,17 @@ def _face_neighbours(faces, nv):
             (g, gdir), (h, hdir) = users
             other.append(h if g == fi else g); same.append(gdir == hdir)
         return other, same, start
-    # the same by sorting the edges' keys (stable): an edge used twice pairs its two uses
-    EL = np.fromiter(map(len, faces), dtype=np.int64, count=len(faces))
-    EA = np.fromiter(chain.from_iterable(faces), dtype=np.int64, count=ne)
-    nxt = np.arange(1, ne + 1)
-    nxt[np.cumsum(EL) - 1] = np.cumsum(EL) - EL
-    EB = EA[nxt]
-    EF = np.repeat(np.arange(len(faces)), EL)
-    key = np.minimum(EA, EB) * nv + np.maximum(EA, EB)
-    order = np.argsort(key, kind="stable")
-    ks = key[order]
-    new = np.ones(ne, dtype=bool)
-    new[1:] = ks[1:] != ks[:-1]
-    starts = np.flatnonzero(new)
-    two = starts[np.diff(np.append(starts, ne)) == 2]
-    u, w = order[two], order[two + 1]  # the two uses of each edge used twice
+    # the same from the edge table: an edge used twice pairs its two uses
+    if uses is None:
+        _, EA, EB, EF, u, w = _edge_table(faces, nv)
+        fwd = EA < EB
+    else:
+        EF, u, w, fwd = uses
     good = EF[u] != EF[w]
     u, w = u[good], w[good]
     other = np.full(ne, -1, dtype=np.int64)
     other[u] = EF[w]
     other[w] = EF[u]
-    fwd = EA < EB
     same = np.zeros(ne, dtype=bool)
     same[u] = same[w] = fwd[u] == fwd[w]
     return other.tolist(), same.tolist(), start

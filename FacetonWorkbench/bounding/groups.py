@@ -3260,7 +3260,8 @@ def _uses_reordered(table, order):
 def _wound(verts, f, s, n, cw=None):
     """Face ``f`` (edge sources ``s``) wound counter-clockwise about ``n``: the sum of
     cross(P[k], P[k + 1]) and its dot with n, as _cross and _dot compute them (unless
-    ``cw`` already tells whether that dot is negative)."""
+    ``cw`` already tells whether that dot is negative). A face wound so already is returned
+    as it is, not copied (faces and their sources are replaced, never changed in place)."""
     if cw is None:
         n0, n1, n2 = n
         P = [verts[i] for i in f]
@@ -3272,7 +3273,7 @@ def _wound(verts, f, s, n, cw=None):
         cw = x0 * n0 + x1 * n1 + x2 * n2 < 0
     if cw:
         return f[::-1], s[::-1][1:] + s[::-1][:1]
-    return list(f), list(s)
+    return f, s
 
 
 def _union(verts, a, b, n, tol):

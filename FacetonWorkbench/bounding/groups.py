@@ -2690,7 +2690,7 @@ def _assemble(ctx: _Context, units: List[_Unit], lines) -> Mesh:
         owners += U.owner
         srcs += U.src
     verts = flat[uniq]
-    vt = list(map(tuple, verts.tolist()))
+    vt = verts.tolist()  # (rows of three floats, for the loops over few vertices)
     out_f, out_o, out_s, out_c = _clean_all(ctx, faces, owners, srcs, verts, vt)
     cleaned = list(out_f)
     _t_junctions(ctx, verts, out_f, out_s, lines)
@@ -2734,8 +2734,9 @@ def _assemble(ctx: _Context, units: List[_Unit], lines) -> Mesh:
 
 
 def _fuse_few(P, radius):
-    """For a few points ``P`` (tuples): (uniq, inv) as np.unique(clusters(P, radius),
-    return_inverse=True) gives them (as lists), in plain Python.
+    """For a few points ``P`` (rows of three floats): (uniq, inv) as
+    np.unique(clusters(P, radius), return_inverse=True) gives them (as lists), in plain
+    Python.
 
     The pairs within ``radius`` by the test of spatial._within, (d0^2 + d2^2) + d1^2 <= r^2
     (einsum's order for three products), looked at only where the x's differ by at most
@@ -3138,7 +3139,7 @@ def _first_rows(A: np.ndarray) -> np.ndarray:
 def _merge_coplanar(ctx, vt, faces, owners, srcs, cws):
     """Merge two faces of one faceton sharing an edge used by no other face, while the
     union stays convex (G9). Faces are removed in place (lists shrink). ``vt``: the
-    vertices as tuples; ``cws``: whether each face runs clockwise about its owner's normal,
+    vertices as lists of floats; ``cws``: whether each face runs clockwise about its owner's normal,
     where known (else None). Returns the edge table (_edge_table) of the faces left, if
     the last search for pairs made one."""
     if len(set(owners)) == len(owners):  # no two faces of one faceton: no pair to merge

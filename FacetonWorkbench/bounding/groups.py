@@ -2912,10 +2912,12 @@ def _t_junctions(ctx, verts, faces, srcs, lines):
     # (+ 0.0: a rounded -0.0 is the key 0.0, as Python compares them)
     keep = _first_rows(np.hstack([np.round(U / 1e-9), np.round((X0 - U * ux[:, None]) / tol)]) + 0.0).tolist()
     # the vertices on each line (within tol) and their positions along it, for all lines
-    # in a few batches (the same arithmetic as line by line), kept in the lines' order
+    # in a few batches (the same arithmetic as line by line), kept in the lines' order (as
+    # lists: slices of a list are cheaper than of an array, and the loops below want lists)
     found = {}
 
     def record(sel, rows, cols, tv):  # the lines of ``sel`` with three vertices or more
+        cols, tv = cols.tolist(), tv.tolist()
         b = 0
         for li, e in zip(sel, np.cumsum(np.bincount(rows, minlength=len(sel))).tolist()):
             if e - b >= 3:
@@ -2976,8 +2978,7 @@ def _t_junctions(ctx, verts, faces, srcs, lines):
     # by an earlier line, are looked at edge by edge (the others would be left as they are)
     cand_of = _edge_line_faces(faces, on_lines, len(verts), tol)
     changed_at: Dict[int, set] = {}  # vertex -> the faces changed so far that hold it
-    for li, (on, t_on) in enumerate(on_lines):
-        onl = on.tolist()
+    for li, (onl, tl) in enumerate(on_lines):
         cand = cand_of.get(li, set())
         for v in onl:
             cf = changed_at.get(v)
@@ -2986,7 +2987,6 @@ def _t_junctions(ctx, verts, faces, srcs, lines):
         if not cand:
             continue
         onset = set(onl)
-        tl = t_on.tolist()
         tv = dict(zip(onl, tl))
         along = sorted(zip(tl, onl))  # (position, vertex) in order along the line
         ts = [x for x, _ in along]
@@ -3066,8 +3066,8 @@ def _axis_hits(verts, X, k, tol, by):
 
 
 def _edge_line_faces(faces, on_lines, nv, tol):
-    """For each line (index into ``on_lines``: (its vertices, their positions)), the faces
-    with an edge whose two ends are on the line and which holds a vertex of the line
+    """For each line (index into ``on_lines``: (its vertices, their positions), lists), the
+    faces with an edge whose two ends are on the line and which holds a vertex of the line
     strictly inside (positions within ``tol`` of the ends excluded): {line: faces}.
 
     All lines at once (a few numpy calls in all, instead of some ten per line): each
@@ -3082,8 +3082,8 @@ def _edge_line_faces(faces, on_lines, nv, tol):
     EF = np.repeat(np.arange(len(faces)), EL)
     n_on = [len(on) for on, _ in on_lines]
     LID = np.repeat(np.arange(len(on_lines)), n_on)  # the lines' vertices, line by line
-    VID = np.concatenate([on for on, _ in on_lines])
-    TT = np.concatenate([t for _, t in on_lines])
+    VID = np.fromiter(chain.from_iterable(on for on, _ in on_lines), dtype=np.int64, count=len(LID))
+    TT = np.fromiter(chain.from_iterable(t for _, t in on_lines), dtype=float, count=len(LID))
     key = LID * nv + VID  # ascending: each line's vertices are ascending
     by_v = np.argsort(VID, kind="stable")
     vcount = np.bincount(VID, minlength=nv)

@@ -2659,49 +2659,20 @@ def _rebuild(U: _Unit, pc: _Pieces, keep, whole=frozenset()):
 # ------------------------------------------------------------------------------------------
 def _assemble(ctx: _Context, units: List[_Unit], lines) -> Mesh:
     merge = ctx.merge
-    # the units' used vertices, numbered in order of first use (unit by unit, face by face):
-    # a dict (in order of insertion) for a unit's first few thousand uses, where numpy's
-    # unique and argsort cost more than the loop; the rows picked from all the units'
-    # vertex arrays at once
-    arrays, picks, faces, owners, srcs = [], [], [], [], []
-    nv = base = 0
+    # the units' used vertices, numbered in order of first use (unit by unit, face by face:
+    # dict.fromkeys keeps the first insertion's order, in one call), their rows picked from
+    # all the units' vertex arrays at once
+    arrays, picks, firsts = [], [], []
+    base = 0
     for U in units:
-        if not U.faces:
-            continue
-        arrays.append(U.Va)
-        n_use = sum(map(len, U.faces))
-        if n_use < 4000:
-            first_use: Dict[int, int] = {}
-            for f in U.faces:
-                for v in f:
-                    if v not in first_use:
-                        first_use[v] = nv + len(first_use)
-            picks.extend([base + v for v in first_use])
-            for f, o, s_ in zip(U.faces, U.owner, U.src):
-                faces.append([first_use[v] for v in f])
-                owners.append(o)
-                srcs.append(list(s_))
-            nv += len(first_use)
+        if U.faces:
+            arrays.append(U.Va)
+            first = list(dict.fromkeys(chain.from_iterable(U.faces)))
+            picks.extend([base + v for v in first])
+            firsts.append((U, first))
             base += len(U.Va)
-            continue
-        flat_ids = np.fromiter(chain.from_iterable(U.faces), dtype=np.int64, count=n_use)
-        uq, first, inv_u = np.unique(flat_ids, return_index=True, return_inverse=True)
-        order_u = np.argsort(first, kind="stable")   # unique ids by first use
-        rank_u = np.empty(len(uq), dtype=np.int64)
-        rank_u[order_u] = np.arange(len(uq))
-        picks.extend((uq[order_u] + base).tolist())
-        new_ids = (rank_u[inv_u.reshape(-1)] + nv).tolist()
-        b = 0
-        for f, o, s_ in zip(U.faces, U.owner, U.src):
-            e = b + len(f)
-            faces.append(new_ids[b:e])
-            owners.append(o)
-            srcs.append(list(s_))
-            b = e
-        nv += len(uq)
-        base += len(U.Va)
     group_names = sorted({ctx.names[k] for U in units for k in U.members})
-    if not faces:
+    if not firsts:
         return Mesh(np.zeros((0, 3)), [], [], empty=tuple(group_names))
     flat = np.concatenate(arrays)[picks]
     if len(flat) <= 64:  # (every pair compared, as close_pairs does for so few points)
@@ -2713,25 +2684,38 @@ def _assemble(ctx: _Context, units: List[_Unit], lines) -> Mesh:
         head = lab == np.arange(len(lab))
         uniq = np.flatnonzero(head)
         inv = (np.cumsum(head) - 1)[lab].tolist()
+    # the faces by their fused vertices (a unit's vertex -> its pick -> its cluster), made
+    # once; the edge sources shared with the units (faces that change get new lists: none
+    # is changed in place)
+    faces, owners, srcs = [], [], []
+    at = 0
+    for U, first in firsts:
+        fused = dict(zip(first, inv[at:at + len(first)]))
+        at += len(first)
+        faces += [[fused[v] for v in f] for f in U.faces]
+        owners += U.owner
+        srcs += U.src
     verts = flat[uniq]
-    vt = [tuple(v) for v in verts.tolist()]
-    out_f, out_o, out_s, out_c = _clean_all(ctx, [[inv[i] for i in f] for f in faces], owners,
-                                            srcs, verts, vt)
+    vt = verts.tolist()  # (rows of three floats, for the loops over few vertices)
+    out_f, out_o, out_s, out_c = _clean_all(ctx, faces, owners, srcs, verts, vt)
     cleaned = list(out_f)
     _t_junctions(ctx, verts, out_f, out_s, lines)
     # the windings _clean found, for the faces _t_junctions left as they were (it replaces
     # the lists of those it changes)
     out_c = [cw if f is g else None for cw, f, g in zip(out_c, out_f, cleaned)]
-    _merge_coplanar(ctx, vt, out_f, out_o, out_s, out_c)
+    table = _merge_coplanar(ctx, vt, out_f, out_o, out_s, out_c)
     # canonical order: by owner rank, then by smallest vertex (lexicographic)
     if len(out_f) < 64:  # few faces: plain min and indexing (numpy's cost per call dominates)
         low = [tuple(map(min, zip(*[vt[v] for v in f]))) for f in out_f]
         rank = ctx.rank
         rk = [int(rank[o]) for o in out_o]
     else:
-        # each face's smallest corner: the minima of its vertices' rows, face by face
-        L = np.fromiter(map(len, out_f), dtype=np.int64, count=len(out_f))
-        ids = np.fromiter(chain.from_iterable(out_f), dtype=np.int64, count=int(L.sum()))
+        # each face's smallest corner: the minima of its vertices' rows, face by face (the
+        # faces as arrays from the edge table of _merge_coplanar's last pass, on these
+        # faces, else made here: _orient reads it too)
+        if table is None:
+            table = _edge_table(out_f, len(verts))
+        L, ids = table[:2]
         low = np.minimum.reduceat(verts[ids], np.cumsum(L) - L, axis=0).tolist()
         rk = ctx.rank[np.asarray(out_o, dtype=np.int64)].tolist()
     # (sorting the keys with the index, which breaks ties as a stable sort does, without a
@@ -2740,24 +2724,25 @@ def _assemble(ctx: _Context, units: List[_Unit], lines) -> Mesh:
     out_f = [out_f[i] for i in order]
     out_o = [out_o[i] for i in order]
     out_s = [out_s[i] for i in order]
-    used = {v for f in out_f for v in f}
+    used = set(chain.from_iterable(out_f))
     if len(used) < len(verts):  # (else every vertex is used: the numbering stays)
         used = sorted(used)
         re = {v: k for k, v in enumerate(used)}
         verts = verts[used]
         out_f = [[re[v] for v in f] for f in out_f]
-    _orient(verts, out_f, out_s)
+    _orient(verts, out_f, out_s, None if table is None else _uses_reordered(table, order))
     names = [ctx.names[o] for o in out_o]
     present = set(names)
     box = tuple(fi for fi, s in enumerate(out_s) if BOX_SOURCE in s)
     empty = tuple(n for n in group_names if n not in present)
-    return Mesh(verts, out_f, names, box_faces=box,  # (Mesh makes the faces tuples of ints)
-                edge_sources=[tuple(s) for s in out_s], empty=empty)
+    return Mesh._trusted(verts, out_f, names, box_faces=box,  # (it makes the faces tuples)
+                         edge_sources=list(map(tuple, out_s)), empty=empty)
 
 
 def _fuse_few(P, radius):
-    """For a few points ``P`` (tuples): (uniq, inv) as np.unique(clusters(P, radius),
-    return_inverse=True) gives them (as lists), in plain Python.
+    """For a few points ``P`` (rows of three floats): (uniq, inv) as
+    np.unique(clusters(P, radius), return_inverse=True) gives them (as lists), in plain
+    Python.
 
     The pairs within ``radius`` by the test of spatial._within, (d0^2 + d2^2) + d1^2 <= r^2
     (einsum's order for three products), looked at only where the x's differ by at most
@@ -2919,24 +2904,26 @@ def _t_junctions(ctx, verts, faces, srcs, lines):
     if not lines:
         return
     tol = ctx.merge
-    # one key per line: lines given twice bit for bit (cuts of one pair of planes) are
-    # dropped first, then lines equal within the tolerances (direction to 1e-9, the foot
-    # of the origin to ``tol``), whichever way their direction points; each time the
-    # first of equal rows is kept, in order
+    # one key per line: lines equal within the tolerances (direction to 1e-9, the foot of
+    # the origin to ``tol``), whichever way their direction points, have one key, and the
+    # first of equal keys is kept, in order. (Lines given twice bit for bit, nine in ten:
+    # the cuts of one pair of planes found by several pairs of units, have one key, so
+    # their first is the row kept: one _first_rows of the keys, on all the rows, keeps
+    # what a first one of the rows' bits, then of the keys, kept)
     X0 = np.concatenate([x for x, _ in lines])
     U = np.concatenate([u for _, u in lines])
-    first = _first_rows(np.hstack([X0, U]))
-    X0, U = X0[first], U[first]
     k = np.argmax(np.abs(U), axis=1)
     U = np.where((U[np.arange(len(U)), k] < 0)[:, None], -U, U)
     ux = np.matmul(U[:, None, :], X0[:, :, None])[:, 0, 0]  # u @ x0, row by row
     # (+ 0.0: a rounded -0.0 is the key 0.0, as Python compares them)
     keep = _first_rows(np.hstack([np.round(U / 1e-9), np.round((X0 - U * ux[:, None]) / tol)]) + 0.0).tolist()
     # the vertices on each line (within tol) and their positions along it, for all lines
-    # in a few batches (the same arithmetic as line by line), kept in the lines' order
+    # in a few batches (the same arithmetic as line by line), kept in the lines' order (as
+    # lists: slices of a list are cheaper than of an array, and the loops below want lists)
     found = {}
 
     def record(sel, rows, cols, tv):  # the lines of ``sel`` with three vertices or more
+        cols, tv = cols.tolist(), tv.tolist()
         b = 0
         for li, e in zip(sel, np.cumsum(np.bincount(rows, minlength=len(sel))).tolist()):
             if e - b >= 3:
@@ -2997,8 +2984,7 @@ def _t_junctions(ctx, verts, faces, srcs, lines):
     # by an earlier line, are looked at edge by edge (the others would be left as they are)
     cand_of = _edge_line_faces(faces, on_lines, len(verts), tol)
     changed_at: Dict[int, set] = {}  # vertex -> the faces changed so far that hold it
-    for li, (on, t_on) in enumerate(on_lines):
-        onl = on.tolist()
+    for li, (onl, tl) in enumerate(on_lines):
         cand = cand_of.get(li, set())
         for v in onl:
             cf = changed_at.get(v)
@@ -3007,7 +2993,6 @@ def _t_junctions(ctx, verts, faces, srcs, lines):
         if not cand:
             continue
         onset = set(onl)
-        tl = t_on.tolist()
         tv = dict(zip(onl, tl))
         along = sorted(zip(tl, onl))  # (position, vertex) in order along the line
         ts = [x for x, _ in along]
@@ -3087,8 +3072,8 @@ def _axis_hits(verts, X, k, tol, by):
 
 
 def _edge_line_faces(faces, on_lines, nv, tol):
-    """For each line (index into ``on_lines``: (its vertices, their positions)), the faces
-    with an edge whose two ends are on the line and which holds a vertex of the line
+    """For each line (index into ``on_lines``: (its vertices, their positions), lists), the
+    faces with an edge whose two ends are on the line and which holds a vertex of the line
     strictly inside (positions within ``tol`` of the ends excluded): {line: faces}.
 
     All lines at once (a few numpy calls in all, instead of some ten per line): each
@@ -3103,8 +3088,8 @@ def _edge_line_faces(faces, on_lines, nv, tol):
     EF = np.repeat(np.arange(len(faces)), EL)
     n_on = [len(on) for on, _ in on_lines]
     LID = np.repeat(np.arange(len(on_lines)), n_on)  # the lines' vertices, line by line
-    VID = np.concatenate([on for on, _ in on_lines])
-    TT = np.concatenate([t for _, t in on_lines])
+    VID = np.fromiter(chain.from_iterable(on for on, _ in on_lines), dtype=np.int64, count=len(LID))
+    TT = np.fromiter(chain.from_iterable(t for _, t in on_lines), dtype=float, count=len(LID))
     key = LID * nv + VID  # ascending: each line's vertices are ascending
     by_v = np.argsort(VID, kind="stable")
     vcount = np.bincount(VID, minlength=nv)
@@ -3160,10 +3145,11 @@ def _first_rows(A: np.ndarray) -> np.ndarray:
 def _merge_coplanar(ctx, vt, faces, owners, srcs, cws):
     """Merge two faces of one faceton sharing an edge used by no other face, while the
     union stays convex (G9). Faces are removed in place (lists shrink). ``vt``: the
-    vertices as tuples; ``cws``: whether each face runs clockwise about its owner's normal,
-    where known (else None)."""
+    vertices as lists of floats; ``cws``: whether each face runs clockwise about its owner's normal,
+    where known (else None). Returns the edge table (_edge_table) of the faces left, if
+    the last search for pairs made one."""
     if len(set(owners)) == len(owners):  # no two faces of one faceton: no pair to merge
-        return
+        return None
     nrm = ctx.Nt  # the owners' normals as tuples
     # pairs of faces (as they were) whose union is not convex: not retried. The faces are
     # named by numbers, a new one when a face changes: cheaper keys than the faces'
@@ -3177,7 +3163,8 @@ def _merge_coplanar(ctx, vt, faces, owners, srcs, cws):
     while True:
         merged = False
         dead = set()
-        for p, q, edge in _merge_pairs(faces, owners, len(vt)):
+        pairs, table = _merge_pairs(faces, owners, len(vt))
+        for p, q, edge in pairs:
             if p in dead or q in dead:
                 continue
             fk = (name[p], name[q])
@@ -3203,7 +3190,7 @@ def _merge_coplanar(ctx, vt, faces, owners, srcs, cws):
             dead.add(q)
             merged = True
         if not merged:
-            return
+            return table
         keep = [i for i in range(len(faces)) if i not in dead]
         faces[:] = [faces[i] for i in keep]
         owners[:] = [owners[i] for i in keep]
@@ -3216,7 +3203,7 @@ def _merge_coplanar(ctx, vt, faces, owners, srcs, cws):
 def _merge_pairs(faces, owners, nv):
     """The pairs (p, q), p < q, of faces of one faceton sharing an edge used by no other
     face, in the order of the edges' first use (face by face, edge by edge), each with
-    that edge: (p, q, (a, b)), a < b."""
+    that edge: (p, q, (a, b)), a < b; and the faces' edge table (_edge_table) if made."""
     ne = sum(map(len, faces))
     if ne < 400:
         # few edges: a dict of the edges' users (numpy's fixed cost per call would dominate)
@@ -3225,13 +3212,30 @@ def _merge_pairs(faces, owners, nv):
             for a, b in zip(f, f[1:] + f[:1]):
                 edge_users[(a, b) if a < b else (b, a)].append(fi)
         return [(u[0], u[1], e) for e, u in edge_users.items()
-                if len(u) == 2 and u[0] != u[1] and owners[u[0]] == owners[u[1]]]
-    # the same pairs by sorting the edges' keys: each key's users are its first two uses
-    # in edge order (stable sort), the pairs ordered by the key's first use
-    EL = np.fromiter(map(len, faces), dtype=np.int64, count=len(faces))
+                if len(u) == 2 and u[0] != u[1] and owners[u[0]] == owners[u[1]]], None
+    # each key's users are its first two uses, the pairs ordered by the key's first use
+    table = _edge_table(faces, nv)
+    _, EA, EB, EF, u, w = table
+    P, Q = EF[u], EF[w]
+    ow = np.asarray(owners)
+    ok = np.flatnonzero((P != Q) & (ow[P] == ow[Q]))
+    ok = ok[np.argsort(u[ok], kind="stable")]
+    first = u[ok]
+    pairs = zip(P[ok].tolist(), Q[ok].tolist(),
+                zip(np.minimum(EA, EB)[first].tolist(), np.maximum(EA, EB)[first].tolist()))
+    return list(pairs), table
+
+
+def _edge_table(faces, nv):
+    """Every edge of ``faces`` (face by face, edge by edge) as arrays, and the edges whose
+    key (their ends, unordered) is used exactly twice: (L, EA, EB, EF, u, w), the faces'
+    lengths, each edge's ends and face, and the first and second use of each such key,
+    by sorting the keys stably."""
+    L = np.fromiter(map(len, faces), dtype=np.int64, count=len(faces))
+    ne = int(L.sum())
     EA = np.fromiter(chain.from_iterable(faces), dtype=np.int64, count=ne)
     nxt = np.arange(1, ne + 1)
-    nxt[np.cumsum(EL) - 1] = np.cumsum(EL) - EL
+    nxt[np.cumsum(L) - 1] = np.cumsum(L) - L
     EB = EA[nxt]
     key = np.minimum(EA, EB) * nv + np.maximum(EA, EB)
     order = np.argsort(key, kind="stable")
@@ -3240,20 +3244,31 @@ def _merge_pairs(faces, owners, nv):
     new[1:] = ks[1:] != ks[:-1]
     starts = np.flatnonzero(new)
     two = starts[np.diff(np.append(starts, ne)) == 2]  # the keys used exactly twice
-    EF = np.repeat(np.arange(len(faces)), EL)
-    P, Q = EF[order[two]], EF[order[two + 1]]
-    ow = np.asarray(owners)
-    ok = np.flatnonzero((P != Q) & (ow[P] == ow[Q]))
-    ok = ok[np.argsort(order[two[ok]], kind="stable")]
-    first = order[two[ok]]
-    return list(zip(P[ok].tolist(), Q[ok].tolist(),
-                    zip(np.minimum(EA, EB)[first].tolist(), np.maximum(EA, EB)[first].tolist())))
+    return L, EA, EB, np.repeat(np.arange(len(faces)), L), order[two], order[two + 1]
+
+
+def _uses_reordered(table, order):
+    """What _face_neighbours reads of the edge table ``table`` (_edge_table), for its faces
+    taken in ``order`` (each face's edges move with it) and renumbered by an increasing
+    map (which keeps a < b of every edge): (EF, u, w, fwd), fwd = a < b per edge.
+
+    Some ten numpy calls: cheaper than a table made afresh (its keys' sort above all)."""
+    L, EA, EB, EF, u, w = table
+    rank = np.empty(len(order), dtype=np.int64)
+    rank[order] = np.arange(len(order))
+    Ln = L[order]
+    shift = (np.cumsum(Ln) - Ln)[rank] - (np.cumsum(L) - L)  # per face: its edges' move
+    pos = np.arange(len(EA)) + shift[EF]  # each edge's new place
+    fwd = np.empty(len(EA), dtype=bool)
+    fwd[pos] = EA < EB
+    return np.repeat(np.arange(len(order)), Ln), pos[u], pos[w], fwd
 
 
 def _wound(verts, f, s, n, cw=None):
     """Face ``f`` (edge sources ``s``) wound counter-clockwise about ``n``: the sum of
     cross(P[k], P[k + 1]) and its dot with n, as _cross and _dot compute them (unless
-    ``cw`` already tells whether that dot is negative)."""
+    ``cw`` already tells whether that dot is negative). A face wound so already is returned
+    as it is, not copied (faces and their sources are replaced, never changed in place)."""
     if cw is None:
         n0, n1, n2 = n
         P = [verts[i] for i in f]
@@ -3265,7 +3280,7 @@ def _wound(verts, f, s, n, cw=None):
         cw = x0 * n0 + x1 * n1 + x2 * n2 < 0
     if cw:
         return f[::-1], s[::-1][1:] + s[::-1][:1]
-    return list(f), list(s)
+    return f, s
 
 
 def _union(verts, a, b, n, tol):
@@ -3369,9 +3384,10 @@ def _refused_at(verts, fa, fb, edge, n, tol) -> bool:
         _turns_right(verts, fa[ix - 1], x, after, n, tol)
 
 
-def _orient(verts, faces, srcs):
-    """Consistent winding across manifold edges; closed components outwards."""
-    other, same, start = _face_neighbours(faces, len(verts))
+def _orient(verts, faces, srcs, uses=None):
+    """Consistent winding across manifold edges; closed components outwards. ``uses``:
+    the faces' edge uses as _face_neighbours reads them, if known."""
+    other, same, start = _face_neighbours(faces, len(verts), uses)
     flip = [None] * len(faces)
     closed_comps = []
     for seed in range(len(faces)):
@@ -3406,14 +3422,16 @@ def _orient(verts, faces, srcs):
             srcs[fi] = s[::-1][1:] + s[::-1][:1]
 
 
-def _face_neighbours(faces, nv):
+def _face_neighbours(faces, nv, uses=None):
     """For every edge of every face (face by face, edge by edge; face fi's edges at
     ``start[fi]:start[fi + 1]``): the other face using it if exactly two faces do (else
     -1, also for an edge used twice by one face), and whether that face runs along it
-    the same way: (other, same, start) as lists."""
+    the same way: (other, same, start) as lists. ``uses``: (EF, u, w, fwd) of the faces'
+    edge table (each edge's face, the two uses of each key used twice, a < b per edge),
+    if known."""
     ne = sum(map(len, faces))
     start = [0, *accumulate(map(len, faces))]
-    if ne < 400:
+    if uses is None and ne < 400:
         # few edges: a dict of the edges' uses (face, whether it runs from the smaller id)
         # by key (numpy's fixed cost per call would dominate)
         edge_faces: Dict[tuple, list] = defaultdict(list)
@@ -3432,27 +3450,17 @@ def _face_neighbours(faces, nv):
             (g, gdir), (h, hdir) = users
             other.append(h if g == fi else g); same.append(gdir == hdir)
         return other, same, start
-    # the same by sorting the edges' keys (stable): an edge used twice pairs its two uses
-    EL = np.fromiter(map(len, faces), dtype=np.int64, count=len(faces))
-    EA = np.fromiter(chain.from_iterable(faces), dtype=np.int64, count=ne)
-    nxt = np.arange(1, ne + 1)
-    nxt[np.cumsum(EL) - 1] = np.cumsum(EL) - EL
-    EB = EA[nxt]
-    EF = np.repeat(np.arange(len(faces)), EL)
-    key = np.minimum(EA, EB) * nv + np.maximum(EA, EB)
-    order = np.argsort(key, kind="stable")
-    ks = key[order]
-    new = np.ones(ne, dtype=bool)
-    new[1:] = ks[1:] != ks[:-1]
-    starts = np.flatnonzero(new)
-    two = starts[np.diff(np.append(starts, ne)) == 2]
-    u, w = order[two], order[two + 1]  # the two uses of each edge used twice
+    # the same from the edge table: an edge used twice pairs its two uses
+    if uses is None:
+        _, EA, EB, EF, u, w = _edge_table(faces, nv)
+        fwd = EA < EB
+    else:
+        EF, u, w, fwd = uses
     good = EF[u] != EF[w]
     u, w = u[good], w[good]
     other = np.full(ne, -1, dtype=np.int64)
     other[u] = EF[w]
     other[w] = EF[u]
-    fwd = EA < EB
     same = np.zeros(ne, dtype=bool)
     same[u] = same[w] = fwd[u] == fwd[w]
     return other.tolist(), same.tolist(), start

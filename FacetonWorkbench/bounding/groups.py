@@ -599,7 +599,7 @@ class _Unit:
 SMALL_COMPONENTS = 64  # up to this many faces, components by the loop (numpy's per-call cost)
 
 
-def _edge_components(polys, nv0=None, origin=None) -> Optional[List[int]]:
+def _edge_components(polys, nv0=None, origin=None, outside=None) -> Optional[List[int]]:
     """Connected components of polygons (vertex-id lists) through shared edges (vertex
     pairs), by union-find in plain Python: one label per polygon (labels only tell the
     components apart; here the first polygon of each component).
@@ -607,7 +607,10 @@ def _edge_components(polys, nv0=None, origin=None) -> Optional[List[int]]:
     With ``nv0`` and ``origin`` (per polygon, the vertex ids of the face it was cut from),
     None when an edge between two vertices older than ``nv0`` is not an edge of its origin
     face (a cut through two corners): such an edge might be shared with a face outside
-    ``polys``, so the caller computes the components of the whole mesh instead."""
+    ``polys``, so the caller computes the components of the whole mesh instead. Given
+    those faces (``outside``), None only when one of them has both ends of such an edge: a
+    face's diagonal is seldom another face's edge, and the whole mesh's components cost
+    several times the polygons' (the benchmark's house asked for them every fifth pair)."""
     parent = list(range(len(polys)))
     first: Dict[tuple, int] = {}
     sides: Dict[int, set] = {}
@@ -619,7 +622,7 @@ def _edge_components(polys, nv0=None, origin=None) -> Optional[List[int]]:
                 es = sides.get(id(o))
                 if es is None:
                     es = sides[id(o)] = {(x, y) if x < y else (y, x) for x, y in zip(o, o[1:] + o[:1])}
-                if key not in es:
+                if key not in es and (outside is None or any(b in g for g in outside if a in g)):
                     return None
             j = first.setdefault(key, k)
             if j == k:  # the edge's first polygon
@@ -2644,7 +2647,7 @@ def _rebuild(U: _Unit, pc: _Pieces, keep, whole=frozenset()):
     old, nv0, new = U.comp, len(U.V), faces[len(rest):]
 
     def comp():
-        kept = _edge_components(new, nv0, origin)
+        kept = _edge_components(new, nv0, origin, faces[:len(rest)])
         if kept is None:
             return None
         base = max(old) + 1 if old else 0

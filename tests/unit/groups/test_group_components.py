@@ -61,6 +61,9 @@ def test_a_cut_through_two_old_corners_asks_for_the_whole_mesh():
     # edge of the face could be shared with a face outside; pieces along new vertices can't
     assert G._edge_components([[0, 1, 2], [0, 2, 3]], 4, [face, face]) is None
     assert G._edge_components([[0, 1, 4, 5], [5, 4, 2, 3]], 4, [face, face]) == [0, 0]
+    # given the faces outside: only when one of them has both ends of that edge
+    assert G._edge_components([[0, 1, 2], [0, 2, 3]], 4, [face, face], [[2, 1, 6]]) == [0, 0]
+    assert G._edge_components([[0, 1, 2], [0, 2, 3]], 4, [face, face], [[2, 7, 0]]) is None
 
 
 def test_components_carried_over_a_pair_equal_the_whole_mesh(monkeypatch):

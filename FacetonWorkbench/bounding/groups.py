@@ -816,15 +816,6 @@ def _bound_node(ctx: _Context, g: Group) -> Mesh:
 # ------------------------------------------------------------------------------------------
 # a pair of units (G5-G8)
 # ------------------------------------------------------------------------------------------
-def _padded_ids(faces) -> np.ndarray:
-    """Vertex ids of ``faces`` as an (F, cap) array, each face padded with its last vertex."""
-    nf = len(faces)
-    L = np.fromiter(map(len, faces), dtype=np.int64, count=nf)
-    flat = np.fromiter(chain.from_iterable(faces), dtype=np.int64, count=int(L.sum()))
-    starts = np.cumsum(L) - L
-    return flat[starts[:, None] + np.minimum(np.arange(int(L.max()))[None, :], (L - 1)[:, None])]
-
-
 def _closed_columns(polys) -> np.ndarray:
     """Vertex ids of ``polys`` as a (cap + 1, k) array, one column per polygon: padded with
     its last vertex to the length ``cap`` of the longest, then closed with its first

@@ -25,7 +25,7 @@ from itertools import accumulate, chain
 import numpy as np
 
 from . import polygon as P
-from .mesh import Mesh, components, half_edges, propagate, signed_volumes
+from .mesh import Mesh, components, cross, half_edges, propagate, signed_volumes
 from .spatial import clusters
 
 
@@ -186,14 +186,6 @@ def _assemble(setup, V, cnt, L, sets: _Sets | None = None) -> list:
     # 4. orientation
     _orient(verts, faces, flabels)
     return _split(setup, sets, set_of, verts, flat_set[uniq], faces, flabels, owners_idx, empty)
-
-
-def cross(a, b):
-    """``np.cross`` of arrays of 3-vectors (last axis): the same products and differences,
-    in fewer numpy calls."""
-    a0, a1, a2 = a[..., 0], a[..., 1], a[..., 2]
-    b0, b1, b2 = b[..., 0], b[..., 1], b[..., 2]
-    return np.stack([a1 * b2 - a2 * b1, a2 * b0 - a0 * b2, a0 * b1 - a1 * b0], axis=-1)
 
 
 def _split(setup, sets, set_of, verts, vert_set, faces, flabels, owners_idx, empty) -> list:
@@ -368,7 +360,7 @@ def _orient(verts, faces, flabels):
     if nf == 0:
         return
     he = half_edges(faces)
-    order = np.argsort(he.group, kind="stable")
+    order = he.order
     g = he.group[order]
     pair = (g[1:] == g[:-1]) & (he.size[order[:-1]] == 2)
     h1, h2 = order[:-1][pair], order[1:][pair]

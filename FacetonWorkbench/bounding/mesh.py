@@ -160,6 +160,14 @@ class Mesh:
 
 
 # -- vectorised topology, shared with the kernel's assembly ---------------------------------
+def cross(a, b):
+    """``np.cross`` of arrays of 3-vectors (last axis): the same products and differences,
+    in fewer numpy calls."""
+    a0, a1, a2 = a[..., 0], a[..., 1], a[..., 2]
+    b0, b1, b2 = b[..., 0], b[..., 1], b[..., 2]
+    return np.stack([a1 * b2 - a2 * b1, a2 * b0 - a0 * b2, a0 * b1 - a1 * b0], axis=-1)
+
+
 @dataclass(frozen=True)
 class HalfEdges:
     """Every edge k of every face, as arrays: ``face``, ``a`` -> ``b`` (vertex ids), with
@@ -172,11 +180,12 @@ class HalfEdges:
     starts: np.ndarray  # index of each face's first half-edge
     group: np.ndarray   # undirected edge id per half-edge
     size: np.ndarray    # half-edges on that undirected edge, per half-edge
+    order: np.ndarray   # the half-edges sorted by group (stable)
 
 
 def half_edges(faces) -> HalfEdges:
     nf = len(faces)
-    sizes = np.fromiter((len(f) for f in faces), dtype=np.int64, count=nf)
+    sizes = np.fromiter(map(len, faces), dtype=np.int64, count=nf)
     starts = np.cumsum(sizes) - sizes
     face = np.repeat(np.arange(nf), sizes)
     a = np.fromiter(chain.from_iterable(faces), dtype=np.int64, count=int(sizes.sum()))
@@ -185,8 +194,36 @@ def half_edges(faces) -> HalfEdges:
     b = a[nxt]
     nv = int(max(a.max(), b.max())) + 1 if len(a) else 1
     key = np.minimum(a, b) * nv + np.maximum(a, b)
-    _, group, counts = np.unique(key, return_inverse=True, return_counts=True)
-    return HalfEdges(face, a, b, sizes, starts, group, counts[group])
+    # np.unique(key, return_inverse=True, return_counts=True), keeping its sort (stable,
+    # so that it is also the stable sort by group, which the callers need)
+    order = np.argsort(key, kind="stable")
+    sk = key[order]
+    first = np.empty(len(sk), dtype=bool)
+    first[:1] = True
+    np.not_equal(sk[1:], sk[:-1], out=first[1:])
+    group = np.empty(len(sk), dtype=np.int64)
+    group[order] = np.cumsum(first) - 1
+    counts = np.diff(np.append(np.flatnonzero(first), len(sk)))
+    return HalfEdges(face, a, b, sizes, starts, group, counts.take(group), order)
+
+
+class MinAt:
+    """``np.minimum.at(out, index, values)`` for one ``index`` used again and again (the
+    rounds of a label propagation): the index is sorted once, and each call takes the
+    minimum of each target's values by ``np.minimum.reduceat`` over the sorted values,
+    several times quicker than numpy's unbuffered ``ufunc.at``. A minimum is exact, so
+    the result is the same whatever the order."""
+
+    def __init__(self, index: np.ndarray):
+        self.order = np.argsort(index, kind="stable")
+        s = index[self.order]
+        self.starts = np.flatnonzero(np.r_[True, s[1:] != s[:-1]]) if len(s) else s
+        self.targets = s[self.starts]
+
+    def __call__(self, out: np.ndarray, values: np.ndarray) -> None:
+        if len(self.order):
+            t = self.targets
+            out[t] = np.minimum(out[t], np.minimum.reduceat(values[self.order], self.starts))
 
 
 def propagate(n: int, src: np.ndarray, dst: np.ndarray, flip: np.ndarray | None = None):
@@ -201,9 +238,10 @@ def propagate(n: int, src: np.ndarray, dst: np.ndarray, flip: np.ndarray | None 
     label = np.arange(n)
     parity = np.zeros(n, dtype=np.int64)
     f = np.zeros(len(src), dtype=np.int64) if flip is None else flip
+    min_at = MinAt(dst)
     for _ in range(4 * n + 4):
         cand = label * 2 + parity
-        np.minimum.at(cand, dst, label[src] * 2 + (parity[src] ^ f))
+        min_at(cand, label[src] * 2 + (parity[src] ^ f))
         lab, par = cand // 2, cand % 2
         lab, par = lab[lab], par ^ par[lab]  # jump: the root's root
         if np.array_equal(lab, label) and np.array_equal(par, parity):
@@ -218,7 +256,7 @@ def components(he: HalfEdges, nf: int):
     Components are numbered by their lowest face; one is closed when every edge of it is
     shared by exactly two half-edges of two different faces.
     """
-    order = np.argsort(he.group, kind="stable")
+    order = he.order
     g = he.group[order]
     same = g[1:] == g[:-1]
     f1, f2 = he.face[order[:-1]][same], he.face[order[1:]][same]
@@ -240,8 +278,9 @@ def signed_volumes(vertices: np.ndarray, he: HalfEdges, comp: np.ndarray, ncomp:
     first = np.repeat(he.starts, ntri)
     k = np.arange(int(ntri.sum())) - np.repeat(np.cumsum(ntri) - ntri, ntri)
     v = np.asarray(vertices, dtype=float)
-    p0, p1, p2 = v[he.a[first]], v[he.a[first + k + 1]], v[he.a[first + k + 2]]
-    vol = np.einsum("ij,ij->i", p0, np.cross(p1, p2)) / 6.0
+    a = he.a
+    p0, p1, p2 = v.take(a[first], 0), v.take(a[first + k + 1], 0), v.take(a[first + k + 2], 0)
+    vol = np.einsum("ij,ij->i", p0, cross(p1, p2)) / 6.0
     if flip is not None:
         vol = np.where(flip[tri_face], -vol, vol)
     return np.bincount(comp[tri_face], weights=vol, minlength=ncomp)

@@ -11,6 +11,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from .mesh import MinAt
+
 _OFFSETS = np.array([(i, j, k) for i in (-1, 0, 1) for j in (-1, 0, 1) for k in (-1, 0, 1)],
                     dtype=np.int64)
 
@@ -44,10 +46,16 @@ def _expand(lo: np.ndarray, hi: np.ndarray):
     return owner, pos
 
 
+def _lowest(points: np.ndarray) -> np.ndarray:
+    """``points.min(axis=0)``: the same minima (exact), reduced along the long axis of a
+    transposed copy, several times quicker than across the short axis of (n, 3)."""
+    return points.T.copy().min(axis=1)
+
+
 def _grid(points: np.ndarray, size: float):
     """Cells of ``size`` (from the lowest point), and the points sorted by cell key:
     (cells, order, sorted keys)."""
-    cells = _cells(points, size, points.min(axis=0))
+    cells = _cells(points, size, _lowest(points))
     keys = _keys(cells)
     order = np.argsort(keys, kind="stable")
     return cells, order, keys[order]
@@ -56,7 +64,7 @@ def _grid(points: np.ndarray, size: float):
 def _within(points: np.ndarray, a: np.ndarray, b: np.ndarray, radius: float):
     """The candidate pairs (a, b) that are really within ``radius`` (and not a point
     with itself)."""
-    d = points[a] - points[b]
+    d = points.take(a, 0) - points.take(b, 0)
     keep = (np.einsum("ij,ij->i", d, d) <= radius * radius) & (a != b)
     return a[keep], b[keep]
 
@@ -126,8 +134,8 @@ def close_pairs(points: np.ndarray, radius: float):
     """All (a, b), a != b, with |points[a] - points[b]| <= radius, for a tiny radius.
 
     Made for vertex fusion, where the radius is far below the spacing of the points:
-    points are hashed into cells 1024 radii wide; pairs within a cell are found by
-    comparing neighbours in cell order, and only the few points within ``radius`` of a
+    points are hashed into cells 1024 radii wide; pairs within a cell are those of each
+    run of equal keys in cell order, and only the few points within ``radius`` of a
     cell wall are looked up in the neighbouring cells.
     """
     n = len(points)
@@ -137,32 +145,25 @@ def close_pairs(points: np.ndarray, radius: float):
     size = 1024.0 * radius
     # half a cell below the lowest point, so that no point lies on a cell wall merely by
     # being the lowest (the wall look-up below is the expensive part for small inputs)
-    origin = points.min(axis=0) - 0.5 * size
+    origin = _lowest(points) - 0.5 * size
     rel = (points - origin) / size
     cells = np.floor(rel).astype(np.int64)
     keys = _keys(cells)
     order = np.argsort(keys, kind="stable")
     skeys = keys[order]
-    starts = np.flatnonzero(np.r_[True, skeys[1:] != skeys[:-1]])
-    longest = int(np.diff(np.r_[starts, n]).max())
-    if longest > 64:  # crowded cells: the general search is cheaper
+    starts = np.flatnonzero(np.concatenate(([True], skeys[1:] != skeys[:-1])))
+    run = np.diff(np.append(starts, n))
+    if int(run.max()) > 64:  # crowded cells: the general search is cheaper
         return neighbours(points, radius)
-    out_a, out_b = [], []
-    for shift in range(1, longest):
-        same = skeys[shift:] == skeys[:-shift]
-        if not same.any():
-            break
-        a, b = order[:-shift][same], order[shift:][same]
-        out_a.append(a)
-        out_b.append(b)
+    # pairs inside a cell: each point (in cell order) with those after it in its run
+    own, pos = _expand(np.arange(1, n + 1), np.repeat(starts + run, run))
+    out_a, out_b = [order[own]], [order[pos]]
     frac = rel - cells
     wall = ((frac < 1.0 / 1024.0) | (frac > 1.0 - 1.0 / 1024.0)).any(axis=1)
     if wall.any():
         qa, qb = neighbours(points, radius, np.flatnonzero(wall))
         out_a.append(qa)
         out_b.append(qb)
-    if not out_a:
-        return np.zeros(0, np.int64), np.zeros(0, np.int64)
     return _within(points, np.concatenate(out_a), np.concatenate(out_b), radius)
 
 
@@ -181,11 +182,11 @@ def clusters(points: np.ndarray, radius: float, group: np.ndarray | None = None)
         return label
     # min-label propagation; chains are short (coincident intersection points), so this
     # converges in a couple of rounds
-    ends = np.concatenate([a, b])
+    min_at = MinAt(np.concatenate([a, b]))
     while True:
         m = np.minimum(label[a], label[b])
         new = label.copy()
-        np.minimum.at(new, ends, np.concatenate([m, m]))
+        min_at(new, np.concatenate([m, m]))
         new = new[new]
         if np.array_equal(new, label):
             return label

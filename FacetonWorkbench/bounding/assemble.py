@@ -20,7 +20,7 @@ Steps
 
 from __future__ import annotations
 
-from itertools import accumulate, chain
+from itertools import accumulate, chain, compress
 
 import numpy as np
 
@@ -196,31 +196,37 @@ def _split(setup, sets, set_of, verts, vert_set, faces, flabels, owners_idx, emp
     # index the two entries appended at the end
     table = list(names) + [_source(P.GROUND, names), _source(P.BOX, names)]
     assert table[P.BOX] == "" and table[P.GROUND] == "ground"
+    # every face's edge sources (and box flag, and owner name) in one pass, then cut per face
+    ends = list(accumulate(map(len, flabels)))
+    cuts = list(zip([0] + ends, ends))
+    flat = list(map(table.__getitem__, chain.from_iterable(flabels)))
+    sources = [tuple(flat[a:b]) for a, b in cuts]
+    is_box = [P.BOX in labs for labs in flabels]
+    owners = list(map(names.__getitem__, owners_idx))
     if sets is None:
-        parts = [(0, len(faces), 0, len(verts), 0, empty)]
+        parts = [(0, len(faces), 0, len(verts), empty)]
     else:
-        face_set = set_of[np.asarray(owners_idx, dtype=np.int64)]
+        face_set = set_of.take(np.asarray(owners_idx, dtype=np.int64))
         nsets = sets.nsets
-        fstart = np.searchsorted(face_set, np.arange(nsets + 1))
+        fstart = np.searchsorted(face_set, np.arange(nsets + 1)).tolist()
         vstart = np.searchsorted(vert_set, np.arange(nsets + 1))
+        vs = vstart.tolist()
         empties = [[] for _ in range(nsets)]
         for i in empty:
             empties[set_of[i]].append(i)
-        parts = [(int(fstart[k]), int(fstart[k + 1]), int(vstart[k]), int(vstart[k + 1]),
-                  int(sets.offsets[k]), empties[k]) for k in range(nsets)]
-    # every edge's source in one pass, then cut per face
-    flat = list(map(table.__getitem__, chain.from_iterable(flabels)))
-    ends = list(accumulate(map(len, flabels)))
-    sources = [tuple(flat[a:b]) for a, b in zip([0] + ends, ends)]
+        parts = [(fstart[k], fstart[k + 1], vs[k], vs[k + 1], empties[k]) for k in range(nsets)]
+        # vertex ids relative to the first vertex of their set: all at once, then cut
+        sizes = np.fromiter(map(len, faces), dtype=np.int64, count=len(faces))
+        ids = np.fromiter(chain.from_iterable(faces), dtype=np.int64, count=int(sizes.sum()))
+        ids = (ids - np.repeat(vstart.take(face_set), sizes)).tolist()
+        faces = [ids[a:b] for a, b in cuts]
     out = []
-    for f0, f1, v0, v1, o, emp in parts:
-        fl = flabels[f0:f1]
-        box = tuple(fi for fi, labs in enumerate(fl) if P.BOX in labs)
+    for f0, f1, v0, v1, emp in parts:
         # (Mesh makes the faces tuples)
-        fs = faces[f0:f1] if v0 == 0 else [[v - v0 for v in f] for f in faces[f0:f1]]
-        out.append(Mesh(verts[v0:v1], fs, [names[i] for i in owners_idx[f0:f1]], box_faces=box,
+        out.append(Mesh(verts[v0:v1], faces[f0:f1], owners[f0:f1],
+                        box_faces=tuple(compress(range(f1 - f0), is_box[f0:f1])),
                         edge_sources=sources[f0:f1],
-                        empty=tuple(sorted(names[i] for i in emp))))
+                        empty=tuple(sorted(map(names.__getitem__, emp)))))
     return out
 
 

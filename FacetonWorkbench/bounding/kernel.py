@@ -136,12 +136,13 @@ class Setup:
         s.names = [self.names[i] for i in rows]
         s.n = len(rows)
         idx = np.asarray(rows, dtype=np.int64)
-        s.P, s.N, s.D = self.P[idx], self.N[idx], self.D[idx]
+        # (take: the same rows as fancy indexing, quicker on small arrays)
+        s.P, s.N, s.D = self.P.take(idx, 0), self.N.take(idx, 0), self.D.take(idx)
         s.ground = self.ground
         s.box_lo, s.box_hi = self.box_lo.copy(), self.box_hi.copy()
         s.scale, s.eps, s.merge, s.quantum = self.scale, self.eps, self.merge, self.quantum
         s.rank = np.empty(s.n, dtype=np.int64)
-        s.rank[np.argsort(self.rank[idx], kind="stable")] = np.arange(s.n)
+        s.rank[np.argsort(self.rank.take(idx), kind="stable")] = np.arange(s.n)
         return s
 
     def _geometric_rank(self) -> np.ndarray:
@@ -900,7 +901,7 @@ def _ready(a, b, n):
 def _pairs(setup: Setup):
     """Every pair (ii, jj), ii < jj, with its distance and the distance in quanta."""
     ii, jj = triu_pairs(setup.n)
-    diff = setup.P[ii] - setup.P[jj]
+    diff = setup.P.take(ii, 0) - setup.P.take(jj, 0)  # (take: the same rows, quicker)
     dist = np.sqrt(np.einsum("ij,ij->i", diff, diff))
     return ii, jj, dist, np.rint(dist / setup.quantum).astype(np.int64)
 

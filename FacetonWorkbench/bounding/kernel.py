@@ -65,7 +65,7 @@ fails for good, and the result is the same as processing every pair in order.
 from __future__ import annotations
 
 import math
-from itertools import chain
+from itertools import accumulate, chain
 from typing import List, Sequence
 
 import numpy as np
@@ -278,11 +278,15 @@ def initial_arrays(setup: Setup):
     t = np.minimum(np.maximum(np.where(hit, num, 0.0) / np.where(hit, along, 1.0), 0.0), 1.0)
     pts = np.repeat(c0[None, :, :], n, axis=0)
     rows = np.arange(n)[:, None]
-    pts[rows, np.arange(12)[None, :], axis[None, :]] += t * length[None, :]
+    pts.reshape(n, 36)[:, np.arange(12) * 3 + axis] += t * length[None, :]
     cnt = hit.sum(axis=1)
-    # wind by angle about the centroid, in the (e1, e2) basis of each plane (e1 x e2 = n)
+    # wind by angle about the centroid, in the (e1, e2) basis of each plane (e1 x e2 = n);
+    # the centroid sums the hit corners edge after edge as sum(axis=1) does (the same
+    # bits), but over a (12, n, 3) copy, where each step adds whole contiguous rows; the
+    # mask is cast to float once rather than inside the multiply (both several times quicker)
     e1, e2 = _basis(N)
-    cen = (pts * hit[:, :, None]).sum(axis=1) / np.maximum(cnt, 1)[:, None]
+    masked = (pts * hit.astype(float)[:, :, None]).transpose(1, 0, 2).copy()
+    cen = masked.sum(axis=0) / np.maximum(cnt, 1)[:, None]
     rel = pts - cen[:, None, :]
     ang = np.where(hit, np.arctan2(np.einsum("kvc,kc->kv", rel, e2),
                                    np.einsum("kvc,kc->kv", rel, e1)), np.inf)
@@ -339,10 +343,14 @@ def _face_labels(on, cnt, setup: Setup):
 def initial_polygons(setup: Setup):
     """:func:`initial_arrays` as Python polygon lists (vertex tuples, edge labels)."""
     V, cnt, lab = initial_arrays(setup)
-    Vl, Ll, cl = V.tolist(), lab.tolist(), cnt.tolist()
-    polys = [list(map(tuple, Vl[i][:cl[i]])) for i in range(setup.n)]
-    labels = [Ll[i][:cl[i]] for i in range(setup.n)]
-    return polys, labels
+    # all the corners at once, as tuples (zip of the coordinate columns: no list per corner
+    # as V.tolist() makes), then cut per polygon
+    valid = np.arange(V.shape[1])[None, :] < cnt[:, None]
+    corners = list(zip(*V[valid].T.tolist()))
+    labs = lab[valid].tolist()
+    ends = list(accumulate(cnt.tolist()))
+    cuts = list(zip([0] + ends, ends))
+    return [corners[a:b] for a, b in cuts], [labs[a:b] for a, b in cuts]
 
 
 # -- the loop -------------------------------------------------------------------------------

@@ -261,8 +261,11 @@ def components(he: HalfEdges, nf: int):
     same = g[1:] == g[:-1]
     f1, f2 = he.face[order[:-1]][same], he.face[order[1:]][same]
     root, _ = propagate(nf, np.concatenate([f1, f2]), np.concatenate([f2, f1]))
-    roots, comp = np.unique(root, return_inverse=True)
-    closed = np.ones(len(roots), dtype=bool)
+    # a component's root is its lowest face, its own root: np.unique(root,
+    # return_inverse=True) is the roots in order, and each face's position among them
+    is_root = root == np.arange(nf)
+    comp = (np.cumsum(is_root) - 1).take(root)
+    closed = np.ones(int(np.count_nonzero(is_root)), dtype=bool)
     closed[comp[he.face[he.size != 2]]] = False
     closed[comp[f1[f1 == f2]]] = False  # an edge used twice by one face
     return comp, closed

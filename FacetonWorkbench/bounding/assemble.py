@@ -153,21 +153,20 @@ def _assemble(setup, V, cnt, L, sets: _Sets | None = None) -> list:
     ids = np.full((len(rows), width), -1, dtype=np.int64)
     ids[vmask] = inverse
     rc = cnt[rows]
-    nid = ids[np.arange(len(rows))[:, None], nxt[rows]]
-    collapsed = ((ids == nid) & vmask).any(axis=1)
-    ids_l = ids.tolist()
-    labs_l = L[rows].tolist()
-    rc_l, collapsed_l = rc.tolist(), collapsed.tolist()
-    faces, flabels, owners_idx = [], [], []
-    for k, i in enumerate(rows.tolist()):
-        m = rc_l[k]
-        f = ids_l[k][:m]
-        labs = labs_l[k][:m]
-        if not collapsed_l[k] and len(set(f)) == m:
-            faces.append(f)  # untouched by fusion: width checked above
-            flabels.append(labs)
-            owners_idx.append(i)
-            continue
+    Lr = L[rows]
+    # a face is touched by fusion when two of its corners fused (a collapsed edge or a
+    # pinched loop): its sorted ids repeat (the -1 padding aside)
+    srt = np.sort(ids, axis=1)
+    touched = ((srt[:, 1:] == srt[:, :-1]) & (srt[:, 1:] >= 0)).any(axis=1)
+    rows_l, rc_l = rows.tolist(), rc.tolist()
+    faces = [f[:m] for f, m in zip(ids.tolist(), rc_l)]
+    flabels = [labs[:m] for labs, m in zip(Lr.tolist(), rc_l)]
+    owners_idx = list(rows_l)
+    # the faces' corners as flat arrays (see _corners), while the faces are the rows
+    corners = (rc, inverse, Lr[vmask])
+    at = 0  # a touched row's face in the lists: its row, shifted by the loops before it
+    for k in np.flatnonzero(touched).tolist():
+        i, f, labs, m = rows_l[k], faces[at + k], flabels[at + k], rc_l[k]
         # drop collapsed edges (consecutive equal ids), split pinched loops, drop slivers
         out_ids = [f[j] for j in range(m) if f[j] != f[j + 1 - m]]
         out_labs = [labs[j] for j in range(m) if f[j] != f[j + 1 - m]]
@@ -175,16 +174,18 @@ def _assemble(setup, V, cnt, L, sets: _Sets | None = None) -> list:
                  if _wide(verts, lp[0], setup.N[i], setup.merge)]
         if not loops:
             empty.append(i)
-        for ids_, labs_ in loops:
-            faces.append(ids_)
-            flabels.append(labs_)
-            owners_idx.append(i)
+        faces[at + k:at + k + 1] = [ids_ for ids_, _ in loops]
+        flabels[at + k:at + k + 1] = [labs_ for _, labs_ in loops]
+        owners_idx[at + k:at + k + 1] = [i] * len(loops)
+        at += len(loops) - 1
+        corners = None
 
     # 3. T-junctions
-    _insert_t_vertices(setup, verts, faces, flabels, owners_idx)
+    if _insert_t_vertices(setup, verts, faces, flabels, owners_idx, corners):
+        corners = None
 
     # 4. orientation
-    _orient(verts, faces, flabels)
+    _orient(verts, faces, flabels, corners)
     return _split(setup, sets, set_of, verts, flat_set[uniq], faces, flabels, owners_idx, empty)
 
 
@@ -252,15 +253,22 @@ def _wide(verts, ids, normal, merge):
     return area > merge * perimeter
 
 
-def _t_candidates(setup, verts, faces, flabels, owners_idx):
+def _corners(faces, flabels):
+    """The corners of all faces as flat arrays, face after face: (vertices per face, vertex
+    ids, edge labels)."""
+    sizes = np.fromiter(map(len, faces), dtype=np.int64, count=len(faces))
+    total = int(sizes.sum())
+    return (sizes, np.fromiter(chain.from_iterable(faces), dtype=np.int64, count=total),
+            np.fromiter(chain.from_iterable(flabels), dtype=np.int64, count=total))
+
+
+def _t_candidates(setup, verts, corners, owners_idx):
     """(face, vertex) pairs where the vertex, taken from a face that bounds this face or
     that this face bounds, lies on this face's plane but is not one of its corners."""
-    nf = len(faces)
-    sizes = np.array(list(map(len, faces)), dtype=np.int64)
+    sizes, fv_vert, fv_lab = corners
+    nf = len(sizes)
     starts = np.cumsum(sizes) - sizes
     fv_face = np.repeat(np.arange(nf), sizes)
-    fv_vert = np.fromiter(chain.from_iterable(faces), dtype=np.int64, count=int(sizes.sum()))
-    fv_lab = np.fromiter(chain.from_iterable(flabels), dtype=np.int64, count=len(fv_vert))
     face_of = np.full(setup.n + 1, -1, dtype=np.int64)
     face_of[np.asarray(owners_idx, dtype=np.int64)] = np.arange(nf)
     other = face_of[np.where(fv_lab >= 0, fv_lab, setup.n)]
@@ -294,21 +302,23 @@ def _unique(x):
     return x[np.r_[True, x[1:] != x[:-1]]] if len(x) else x
 
 
-def _insert_t_vertices(setup, verts, faces, flabels, owners_idx):
+def _insert_t_vertices(setup, verts, faces, flabels, owners_idx, corners=None) -> bool:
     """Put every T-candidate (:func:`_t_candidates`) into the edge of its face that it lies
     inside of: within ``merge`` of the edge's line, more than ``merge`` from both ends; a
     vertex near two edges (at a corner) goes into the nearest. Vectorised over all
-    (candidate, edge) pairs at once; only the faces that gain a vertex are rebuilt."""
+    (candidate, edge) pairs at once; only the faces that gain a vertex are rebuilt.
+    ``corners``: the faces' :func:`_corners` when the caller has them. Returns True when
+    a face gained a vertex."""
     if not faces:
-        return
-    cf, cv = _t_candidates(setup, verts, faces, flabels, owners_idx)
+        return False
+    if corners is None:
+        corners = _corners(faces, flabels)
+    cf, cv = _t_candidates(setup, verts, corners, owners_idx)
     if len(cf) == 0:
-        return
+        return False
     tol = setup.merge
-    nf = len(faces)
-    sizes = np.fromiter((len(f) for f in faces), dtype=np.int64, count=nf)
+    sizes, fv = corners[:2]
     starts = np.cumsum(sizes) - sizes
-    fv = np.fromiter(chain.from_iterable(faces), dtype=np.int64, count=int(sizes.sum()))
     nxt = np.arange(1, len(fv) + 1)
     nxt[starts + sizes - 1] = starts
     # every (candidate, edge of its face) pair; edges by their global slot in fv
@@ -324,7 +334,7 @@ def _insert_t_vertices(setup, verts, faces, flabels, owners_idx):
     edge_len = np.sqrt(L2)
     hit = (dist <= tol) & (t * edge_len > tol) & ((1.0 - t) * edge_len > tol)
     if not hit.any():
-        return
+        return False
     h = np.flatnonzero(hit)
     # a vertex goes into one edge only: the nearest, the first on ties (pairs are in edge order)
     o = np.lexsort((h, dist[h], cand[h]))
@@ -352,20 +362,22 @@ def _insert_t_vertices(setup, verts, faces, flabels, owners_idx):
                 new_labs.append(labs[e])
         faces[fi] = new_ids
         flabels[fi] = new_labs
+    return True
 
 
-def _orient(verts, faces, flabels):
+def _orient(verts, faces, flabels, corners=None):
     """Consistent winding per component, outward for closed ones (vectorised).
 
     Each face gets a parity relative to the lowest-numbered face of its component: whether
     its winding must be reversed to agree across every manifold edge (two half-edges of
     two faces; a pair running the edge the same way needs one of them reversed). A closed
     component whose signed volume then comes out negative is reversed as a whole.
+    ``corners``: the faces' :func:`_corners` when the caller has them.
     """
     nf = len(faces)
     if nf == 0:
         return
-    he = half_edges(faces)
+    he = half_edges(faces, None if corners is None else corners[:2])
     order = he.order
     g = he.group[order]
     pair = (g[1:] == g[:-1]) & (he.size[order[:-1]] == 2)

@@ -183,12 +183,17 @@ class HalfEdges:
     order: np.ndarray   # the half-edges sorted by group (stable)
 
 
-def half_edges(faces) -> HalfEdges:
+def half_edges(faces, flat=None) -> HalfEdges:
+    """The half-edge table of ``faces``; ``flat``: (vertices per face, all the faces'
+    vertex ids one face after the other) as arrays, when the caller has them."""
     nf = len(faces)
-    sizes = np.fromiter(map(len, faces), dtype=np.int64, count=nf)
+    if flat is None:
+        sizes = np.fromiter(map(len, faces), dtype=np.int64, count=nf)
+        a = np.fromiter(chain.from_iterable(faces), dtype=np.int64, count=int(sizes.sum()))
+    else:
+        sizes, a = flat
     starts = np.cumsum(sizes) - sizes
     face = np.repeat(np.arange(nf), sizes)
-    a = np.fromiter(chain.from_iterable(faces), dtype=np.int64, count=int(sizes.sum()))
     nxt = np.arange(len(a)) + 1
     nxt[starts + sizes - 1] = starts
     b = a[nxt]

@@ -109,12 +109,11 @@ def _padded(n, polys, labels):
         polys, labels = [polys[i] for i in keep], [labels[i] for i in keep]
     total = int(cnt.sum())
     if total:
-        rows = np.repeat(np.arange(n), cnt)
-        cols = np.arange(total) - np.repeat(np.cumsum(cnt) - cnt, cnt)
+        valid = np.arange(width) < cnt[:, None]  # the slots in row order
         # (the floats one by one: fromiter is quicker than converting a list of tuples)
-        V[rows, cols] = np.fromiter(chain.from_iterable(chain.from_iterable(polys)), dtype=float,
-                                    count=3 * total).reshape(total, 3)
-        L[rows, cols] = np.fromiter(chain.from_iterable(labels), dtype=np.int64, count=total)
+        V[valid] = np.fromiter(chain.from_iterable(chain.from_iterable(polys)), dtype=float,
+                               count=3 * total).reshape(total, 3)
+        L[valid] = np.fromiter(chain.from_iterable(labels), dtype=np.int64, count=total)
     return V, cnt, L
 
 
@@ -280,7 +279,7 @@ def _t_candidates(setup, verts, corners, owners_idx):
     # every vertex of face b is a candidate for face a
     cnt = sizes[b]
     owner = np.repeat(np.arange(len(a)), cnt)
-    pos = np.arange(int(cnt.sum())) - np.repeat(np.cumsum(cnt) - cnt, cnt) + np.repeat(starts[b], cnt)
+    pos = np.arange(int(cnt.sum())) + np.repeat(starts[b] - (np.cumsum(cnt) - cnt), cnt)
     cf, cv = a[owner], fv_vert[pos]
     # not one of the face's own corners (np.isin, by a binary search in the sorted corners):
     # tested first, as faces that bound each other share most of their corners
@@ -299,7 +298,7 @@ def _t_candidates(setup, verts, corners, owners_idx):
 def _unique(x):
     """``np.unique(x)`` for an int array, in fewer steps."""
     x = np.sort(x)
-    return x[np.r_[True, x[1:] != x[:-1]]] if len(x) else x
+    return x[np.concatenate(([True], x[1:] != x[:-1]))] if len(x) else x
 
 
 def _insert_t_vertices(setup, verts, faces, flabels, owners_idx, corners=None) -> bool:

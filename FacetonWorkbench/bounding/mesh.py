@@ -222,7 +222,7 @@ class MinAt:
     def __init__(self, index: np.ndarray):
         self.order = np.argsort(index, kind="stable")
         s = index[self.order]
-        self.starts = np.flatnonzero(np.r_[True, s[1:] != s[:-1]]) if len(s) else s
+        self.starts = np.flatnonzero(np.concatenate(([True], s[1:] != s[:-1]))) if len(s) else s
         self.targets = s[self.starts]
 
     def __call__(self, out: np.ndarray, values: np.ndarray) -> None:

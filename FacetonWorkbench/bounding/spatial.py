@@ -27,11 +27,11 @@ def _cells(points: np.ndarray, size: float, origin: np.ndarray) -> np.ndarray:
 
 
 def _keys(cells: np.ndarray) -> np.ndarray:
-    # spatial hash of the cell (wrapping int64 arithmetic); a collision only adds candidate
+    # spatial hash of the cell (wrapping int64 arithmetic: numpy's integer array operations
+    # wrap without a warning, so no np.errstate is needed); a collision only adds candidate
     # pairs, which the exact distance test removes, so any grid resolution works
-    with np.errstate(over="ignore"):
-        return (cells[:, 0] * np.int64(73856093)) ^ (cells[:, 1] * np.int64(19349663)) \
-            ^ (cells[:, 2] * np.int64(83492791))
+    return (cells[:, 0] * np.int64(73856093)) ^ (cells[:, 1] * np.int64(19349663)) \
+        ^ (cells[:, 2] * np.int64(83492791))
 
 
 def _expand(lo: np.ndarray, hi: np.ndarray):

@@ -125,7 +125,7 @@ def _assemble(setup, V, cnt, L, sets: _Sets | None = None) -> list:
     idx = np.arange(width)[None, :]
     valid = idx < cnt[:, None]
     nxt = np.where(idx + 1 < cnt[:, None], idx + 1, 0)
-    Vn = V[np.arange(n)[:, None], nxt]
+    Vn = take_rows(V, nxt)
     area = 0.5 * np.abs(np.einsum("kc,kc->k", np.where(valid[:, :, None], cross(V, Vn), 0.0)
                                   .sum(axis=1), setup.N))
     perimeter = np.where(valid, np.linalg.norm(Vn - V, axis=2), 0.0).sum(axis=1)
@@ -139,7 +139,7 @@ def _assemble(setup, V, cnt, L, sets: _Sets | None = None) -> list:
 
     # 1-2. fuse vertices (never across sets)
     vmask = valid[rows]
-    flat = V[rows][vmask]
+    flat = V.take(rows, 0)[vmask]
     flat_set = np.repeat(set_of[rows], cnt[rows])
     lab = clusters(flat, setup.merge, None if nsets == 1 else flat_set)
     # a cluster is labelled with its smallest member, which is labelled with itself: the
@@ -148,11 +148,11 @@ def _assemble(setup, V, cnt, L, sets: _Sets | None = None) -> list:
     roots = lab == np.arange(len(lab))
     uniq = np.flatnonzero(roots)
     inverse = (np.cumsum(roots) - 1)[lab]
-    verts = flat[uniq]
+    verts = flat.take(uniq, 0)
     ids = np.full((len(rows), width), -1, dtype=np.int64)
     ids[vmask] = inverse
     rc = cnt[rows]
-    Lr = L[rows]
+    Lr = L.take(rows, 0)
     # a face is touched by fusion when two of its corners fused (a collapsed edge or a
     # pinched loop): its sorted ids repeat (the -1 padding aside)
     srt = np.sort(ids, axis=1)
@@ -186,6 +186,15 @@ def _assemble(setup, V, cnt, L, sets: _Sets | None = None) -> list:
     # 4. orientation
     _orient(verts, faces, flabels, corners)
     return _split(setup, sets, set_of, verts, flat_set[uniq], faces, flabels, owners_idx, empty)
+
+
+def take_rows(a, cols):
+    """``a[np.arange(len(a))[:, None], cols]`` (entries ``cols[i]`` of each row i of ``a``,
+    shape (n, w, ...)) by one ``take`` from the flattened rows: the same entries, several
+    times quicker than that fancy indexing."""
+    n, w = a.shape[:2]
+    at = (np.arange(n)[:, None] * w + cols).ravel()
+    return a.reshape((n * w,) + a.shape[2:]).take(at, 0).reshape(cols.shape + a.shape[2:])
 
 
 def _split(setup, sets, set_of, verts, vert_set, faces, flabels, owners_idx, empty) -> list:
@@ -324,10 +333,10 @@ def _insert_t_vertices(setup, verts, faces, flabels, owners_idx, corners=None) -
     m = sizes[cf]
     cand = np.repeat(np.arange(len(cf)), m)
     slot = np.arange(int(m.sum())) - np.repeat(np.cumsum(m) - m, m) + np.repeat(starts[cf], m)
-    A = verts[fv[slot]]
-    E = verts[fv[nxt[slot]]] - A
+    A = verts.take(fv[slot], 0)
+    E = verts.take(fv[nxt[slot]], 0) - A
     L2 = np.einsum("ij,ij->i", E, E)
-    C = verts[cv[cand]]
+    C = verts.take(cv[cand], 0)
     t = np.einsum("ij,ij->i", C - A, E) / L2
     dist = np.linalg.norm(C - (A + t[:, None] * E), axis=1)
     edge_len = np.sqrt(L2)

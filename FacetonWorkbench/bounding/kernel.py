@@ -71,7 +71,7 @@ from typing import List, Sequence
 import numpy as np
 
 from . import polygon as P
-from .assemble import assemble, assemble_arrays, cross
+from .assemble import assemble, assemble_arrays, cross, take_rows
 from .faceton import Faceton
 from .mesh import Mesh
 from .spatial import neighbours, pairs_within, triu_pairs
@@ -277,7 +277,6 @@ def initial_arrays(setup: Setup):
     hit = (along > 0) & (num >= -slack) & (num <= along + slack)
     t = np.minimum(np.maximum(np.where(hit, num, 0.0) / np.where(hit, along, 1.0), 0.0), 1.0)
     pts = np.repeat(c0[None, :, :], n, axis=0)
-    rows = np.arange(n)[:, None]
     pts.reshape(n, 36)[:, np.arange(12) * 3 + axis] += t * length[None, :]
     cnt = hit.sum(axis=1)
     # wind by angle about the centroid, in the (e1, e2) basis of each plane (e1 x e2 = n);
@@ -293,7 +292,7 @@ def initial_arrays(setup: Setup):
     order = np.argsort(ang, axis=1, kind="stable")
     width = max(int(cnt.max()), 3)
     order = order[:, :width]
-    V = pts[rows, order]
+    V = take_rows(pts, order)
     # faces each corner lies on: its edge's two, and an end face when it is at a corner
     # (face f lies across coordinate f // 2; distinct bits, so their sum is their union)
     near = np.abs(V[:, :, [0, 0, 1, 1, 2, 2]] - faces) <= setup.merge
@@ -303,7 +302,7 @@ def initial_arrays(setup: Setup):
     idx = np.arange(width)[None, :]
     valid = idx < cnt[:, None]
     nxt = np.where(idx + 1 < cnt[:, None], idx + 1, 0)
-    gap = np.linalg.norm(V[rows, nxt] - V, axis=2)
+    gap = np.linalg.norm(take_rows(V, nxt) - V, axis=2)
     for i in np.nonzero(((gap <= setup.merge) & valid).any(axis=1))[0].tolist():
         m = int(cnt[i])
         keep = [0]          # the first corner of each run of fused corners
@@ -334,7 +333,7 @@ def _face_labels(on, cnt, setup: Setup):
     width = on.shape[1]
     idx = np.arange(width)[None, :]
     nxt = np.where(idx + 1 < cnt[:, None], idx + 1, 0)
-    common = on & on[np.arange(len(on))[:, None], nxt]
+    common = on & take_rows(on, nxt)
     lowest = common & -common                                   # lowest set bit
     ground_face = setup.ground >= setup.box_lo[2]
     return np.where((lowest == 32) & ground_face, P.GROUND, P.BOX).astype(np.int64)

@@ -81,7 +81,7 @@ def neighbours(points: np.ndarray, radius: float, query: np.ndarray | None = Non
     cells, order, skeys = _grid(points, radius)
     q = np.arange(n) if query is None else np.asarray(query, dtype=np.int64)
     # all 27 neighbour cells of every query point in one vectorised lookup
-    k = _keys((cells[q][:, None, :] + _OFFSETS[None, :, :]).reshape(-1, 3))
+    k = _keys((cells.take(q, 0)[:, None, :] + _OFFSETS[None, :, :]).reshape(-1, 3))
     lo = np.searchsorted(skeys, k, "left")
     hi = np.searchsorted(skeys, k, "right")
     owner, pos = _expand(lo, hi)
@@ -105,7 +105,7 @@ def pairs_within(points: np.ndarray, radius: float):
     first = [order[own]]
     second = [order[pos]]
     # pairs with the 13 cells after each point's cell
-    k = _keys((cells[order][:, None, :] + _HALF[None, :, :]).reshape(-1, 3))
+    k = _keys((cells.take(order, 0)[:, None, :] + _HALF[None, :, :]).reshape(-1, 3))
     lo = np.searchsorted(skeys, k, "left")
     hi = np.searchsorted(skeys, k, "right")
     own, pos = _expand(lo, hi)

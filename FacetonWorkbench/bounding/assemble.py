@@ -25,7 +25,7 @@ from itertools import accumulate, chain, compress
 import numpy as np
 
 from . import polygon as P
-from .mesh import Mesh, components, cross, half_edges, propagate, signed_volumes
+from .mesh import Mesh, components, cross, half_edges, norms, propagate, signed_volumes, sum_axis1
 from .spatial import clusters
 
 
@@ -126,9 +126,9 @@ def _assemble(setup, V, cnt, L, sets: _Sets | None = None) -> list:
     valid = idx < cnt[:, None]
     nxt = np.where(idx + 1 < cnt[:, None], idx + 1, 0)
     Vn = take_rows(V, nxt)
-    area = 0.5 * np.abs(np.einsum("kc,kc->k", np.where(valid[:, :, None], cross(V, Vn), 0.0)
-                                  .sum(axis=1), setup.N))
-    perimeter = np.where(valid, np.linalg.norm(Vn - V, axis=2), 0.0).sum(axis=1)
+    area = 0.5 * np.abs(np.einsum("kc,kc->k", sum_axis1(np.where(valid[:, :, None], cross(V, Vn),
+                                                                  0.0)), setup.N))
+    perimeter = np.where(valid, norms(Vn - V), 0.0).sum(axis=1)
     good = (cnt >= 3) & (area > setup.merge * perimeter)
     empty = np.nonzero(~good)[0].tolist()
     rows = np.nonzero(good)[0]
@@ -338,7 +338,7 @@ def _insert_t_vertices(setup, verts, faces, flabels, owners_idx, corners=None) -
     L2 = np.einsum("ij,ij->i", E, E)
     C = verts.take(cv[cand], 0)
     t = np.einsum("ij,ij->i", C - A, E) / L2
-    dist = np.linalg.norm(C - (A + t[:, None] * E), axis=1)
+    dist = norms(C - (A + t[:, None] * E))
     edge_len = np.sqrt(L2)
     hit = (dist <= tol) & (t * edge_len > tol) & ((1.0 - t) * edge_len > tol)
     if not hit.any():

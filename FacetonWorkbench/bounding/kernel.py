@@ -73,7 +73,7 @@ import numpy as np
 from . import polygon as P
 from .assemble import assemble, assemble_arrays, cross, take_rows
 from .faceton import Faceton
-from .mesh import Mesh
+from .mesh import Mesh, norms, sum_axis1
 from .spatial import neighbours, pairs_within, triu_pairs
 
 #: below this many facetons all pairs are generated at once (cheaper than bands)
@@ -175,7 +175,7 @@ def _basis(normals: np.ndarray):
     """Orthonormal (e1, e2) per normal with e1 x e2 = n."""
     helper = np.where(np.abs(normals[:, [0]]) < 0.9, [[1.0, 0.0, 0.0]], [[0.0, 1.0, 0.0]])
     e1 = cross(normals, helper)
-    e1 /= np.linalg.norm(e1, axis=1, keepdims=True)
+    e1 /= norms(e1)[:, None]
     return e1, cross(normals, e1)
 
 
@@ -279,13 +279,10 @@ def initial_arrays(setup: Setup):
     pts = np.repeat(c0[None, :, :], n, axis=0)
     pts.reshape(n, 36)[:, np.arange(12) * 3 + axis] += t * length[None, :]
     cnt = hit.sum(axis=1)
-    # wind by angle about the centroid, in the (e1, e2) basis of each plane (e1 x e2 = n);
-    # the centroid sums the hit corners edge after edge as sum(axis=1) does (the same
-    # bits), but over a (12, n, 3) copy, where each step adds whole contiguous rows; the
-    # mask is cast to float once rather than inside the multiply (both several times quicker)
+    # wind by angle about the centroid, in the (e1, e2) basis of each plane (e1 x e2 = n)
+    # (the mask cast to float once: several times quicker than a cast inside the multiply)
     e1, e2 = _basis(N)
-    masked = (pts * hit.astype(float)[:, :, None]).transpose(1, 0, 2).copy()
-    cen = masked.sum(axis=0) / np.maximum(cnt, 1)[:, None]
+    cen = sum_axis1(pts * hit.astype(float)[:, :, None]) / np.maximum(cnt, 1)[:, None]
     rel = pts - cen[:, None, :]
     ang = np.where(hit, np.arctan2(np.einsum("kvc,kc->kv", rel, e2),
                                    np.einsum("kvc,kc->kv", rel, e1)), np.inf)
@@ -302,7 +299,7 @@ def initial_arrays(setup: Setup):
     idx = np.arange(width)[None, :]
     valid = idx < cnt[:, None]
     nxt = np.where(idx + 1 < cnt[:, None], idx + 1, 0)
-    gap = np.linalg.norm(take_rows(V, nxt) - V, axis=2)
+    gap = norms(take_rows(V, nxt) - V)
     for i in np.nonzero(((gap <= setup.merge) & valid).any(axis=1))[0].tolist():
         m = int(cnt[i])
         keep = [0]          # the first corner of each run of fused corners

@@ -168,6 +168,21 @@ def cross(a, b):
     return np.stack([a1 * b2 - a2 * b1, a2 * b0 - a0 * b2, a0 * b1 - a1 * b0], axis=-1)
 
 
+def norms(d):
+    """``np.linalg.norm(d, axis=-1)`` of arrays of 3-vectors: the same squares added in the
+    same order (first to last), written out, as numpy's reduction over so short an axis is
+    several times slower."""
+    x, y, z = d[..., 0], d[..., 1], d[..., 2]
+    return np.sqrt(x * x + y * y + z * z)
+
+
+def sum_axis1(x):
+    """``x.sum(axis=1)`` of an (n, w, ...) array: numpy adds the w entries of each sum one
+    after the other either way (the same bits), but over a (w, n, ...) copy each step adds
+    whole contiguous rows, several times quicker than reducing the strided middle axis."""
+    return np.swapaxes(x, 0, 1).copy().sum(axis=0)
+
+
 @dataclass(frozen=True)
 class HalfEdges:
     """Every edge k of every face, as arrays: ``face``, ``a`` -> ``b`` (vertex ids), with

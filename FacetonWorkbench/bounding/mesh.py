@@ -221,10 +221,11 @@ def half_edges(faces, flat=None) -> HalfEdges:
     first = np.empty(len(sk), dtype=bool)
     first[:1] = True
     np.not_equal(sk[1:], sk[:-1], out=first[1:])
+    sorted_group = np.cumsum(first) - 1
     group = np.empty(len(sk), dtype=np.int64)
-    group[order] = np.cumsum(first) - 1
-    counts = np.diff(np.append(np.flatnonzero(first), len(sk)))
-    return HalfEdges(face, a, b, sizes, starts, group, counts.take(group), order)
+    group[order] = sorted_group
+    return HalfEdges(face, a, b, sizes, starts, group, np.bincount(sorted_group).take(group),
+                     order)
 
 
 class MinAt:
@@ -255,19 +256,19 @@ def propagate(n: int, src: np.ndarray, dst: np.ndarray, flip: np.ndarray | None 
     (where the links disagree, as on a non-orientable surface, one of them wins).
     Returns (root per node, parity per node).
     """
-    label = np.arange(n)
-    parity = np.zeros(n, dtype=np.int64)
-    f = np.zeros(len(src), dtype=np.int64) if flip is None else flip
+    # one int per node, label * 2 + parity: a link offers code[src] ^ flip (the parity is
+    # the low bit), and the smallest code wins, as the smallest (label, parity) pair would
+    code = np.arange(n) * 2
+    f = 0 if flip is None else flip
     min_at = MinAt(dst)
     for _ in range(4 * n + 4):
-        cand = label * 2 + parity
-        min_at(cand, label[src] * 2 + (parity[src] ^ f))
-        lab, par = cand // 2, cand % 2
-        lab, par = lab[lab], par ^ par[lab]  # jump: the root's root
-        if np.array_equal(lab, label) and np.array_equal(par, parity):
+        cand = code.copy()
+        min_at(cand, code.take(src) ^ f)
+        new = cand.take(cand >> 1) ^ (cand & 1)  # jump: the root's root, parities combined
+        if np.array_equal(new, code):
             break
-        label, parity = lab, par
-    return label, parity
+        code = new
+    return code >> 1, code & 1
 
 
 def components(he: HalfEdges, nf: int):

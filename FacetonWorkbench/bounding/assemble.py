@@ -25,7 +25,8 @@ from itertools import accumulate, chain, compress
 import numpy as np
 
 from . import polygon as P
-from .mesh import Mesh, components, cross, half_edges, norms, propagate, signed_volumes, sum_axis1
+from .mesh import (Mesh, components, cross, half_edges, norms, propagate, signed_volumes,
+                   sum_axis1, take_rows)
 from .spatial import clusters
 
 
@@ -126,8 +127,8 @@ def _assemble(setup, V, cnt, L, sets: _Sets | None = None) -> list:
     valid = idx < cnt[:, None]
     nxt = np.where(idx + 1 < cnt[:, None], idx + 1, 0)
     Vn = take_rows(V, nxt)
-    area = 0.5 * np.abs(np.einsum("kc,kc->k", sum_axis1(np.where(valid[:, :, None], cross(V, Vn),
-                                                                  0.0)), setup.N))
+    newell = sum_axis1(np.where(valid[:, :, None], cross(V, Vn), 0.0))  # twice the vector area
+    area = 0.5 * np.abs(np.einsum("kc,kc->k", newell, setup.N))
     perimeter = np.where(valid, norms(Vn - V), 0.0).sum(axis=1)
     good = (cnt >= 3) & (area > setup.merge * perimeter)
     empty = np.nonzero(~good)[0].tolist()
@@ -186,15 +187,6 @@ def _assemble(setup, V, cnt, L, sets: _Sets | None = None) -> list:
     # 4. orientation
     _orient(verts, faces, flabels, corners)
     return _split(setup, sets, set_of, verts, flat_set[uniq], faces, flabels, owners_idx, empty)
-
-
-def take_rows(a, cols):
-    """``a[np.arange(len(a))[:, None], cols]`` (entries ``cols[i]`` of each row i of ``a``,
-    shape (n, w, ...)) by one ``take`` from the flattened rows: the same entries, several
-    times quicker than that fancy indexing."""
-    n, w = a.shape[:2]
-    at = (np.arange(n)[:, None] * w + cols).ravel()
-    return a.reshape((n * w,) + a.shape[2:]).take(at, 0).reshape(cols.shape + a.shape[2:])
 
 
 def _split(setup, sets, set_of, verts, vert_set, faces, flabels, owners_idx, empty) -> list:

@@ -71,9 +71,9 @@ from typing import List, Sequence
 import numpy as np
 
 from . import polygon as P
-from .assemble import assemble, assemble_arrays, cross, take_rows
+from .assemble import assemble, assemble_arrays
 from .faceton import Faceton
-from .mesh import Mesh, norms, sum_axis1
+from .mesh import Mesh, cross, norms, sum_axis1, take_rows
 from .spatial import neighbours, pairs_within, triu_pairs
 
 #: below this many facetons all pairs are generated at once (cheaper than bands)

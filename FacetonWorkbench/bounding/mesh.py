@@ -159,7 +159,7 @@ class Mesh:
         }
 
 
-# -- vectorised topology, shared with the kernel's assembly ---------------------------------
+# -- array helpers, shared with the kernel and its assembly ---------------------------------
 def cross(a, b):
     """``np.cross`` of arrays of 3-vectors (last axis): the same products and differences,
     in fewer numpy calls."""
@@ -176,6 +176,15 @@ def norms(d):
     return np.sqrt(x * x + y * y + z * z)
 
 
+def take_rows(a, cols):
+    """``a[np.arange(len(a))[:, None], cols]`` (entries ``cols[i]`` of each row i of ``a``,
+    shape (n, w, ...)) by one ``take`` from the flattened rows: the same entries, several
+    times quicker than that fancy indexing."""
+    n, w = a.shape[:2]
+    at = (np.arange(n)[:, None] * w + cols).ravel()
+    return a.reshape((n * w,) + a.shape[2:]).take(at, 0).reshape(cols.shape + a.shape[2:])
+
+
 def sum_axis1(x):
     """``x.sum(axis=1)`` of an (n, w, ...) array: numpy adds the w entries of each sum one
     after the other either way (the same bits), but over a (w, n, ...) copy each step adds
@@ -183,6 +192,7 @@ def sum_axis1(x):
     return np.swapaxes(x, 0, 1).copy().sum(axis=0)
 
 
+# -- vectorised topology, shared with the kernel's assembly ---------------------------------
 @dataclass(frozen=True)
 class HalfEdges:
     """Every edge k of every face, as arrays: ``face``, ``a`` -> ``b`` (vertex ids), with

@@ -96,3 +96,48 @@ def test_sets_must_share_the_tolerances():
     setups = [K.Setup(a, 0.0, None), K.Setup(b, 0.0, None)]
     with pytest.raises(ValueError, match="share one region"):
         assemble_many(setups, [bounded(s)[0] for s in setups], [bounded(s)[1] for s in setups])
+
+
+def with_near_copies(polys, labels, merge, rng):
+    """The polygons with a copy of some corners right after them, closer than ``merge``
+    (fusion collapses the edge in between, or pinches the loop when the copy comes later)."""
+    out_p, out_l = [], []
+    for poly, labs in zip(polys, labels):
+        poly, labs = list(poly), list(labs)
+        if len(poly) >= 3 and rng.random() < 0.6:
+            k = rng.randrange(len(poly))
+            at = k + 1 if rng.random() < 0.7 else (k + 2) % len(poly) + 1
+            copy = tuple(c + 0.3 * merge * rng.uniform(-1, 1) for c in poly[k])
+            poly.insert(at, copy)
+            labs.insert(at, labs[at - 1])
+        out_p.append(poly)
+        out_l.append(labs)
+    return out_p, out_l
+
+
+def test_near_copies_of_corners_are_fused_away():
+    # a copy right after its corner, labelled as the edge it splits: the edge between the
+    # two collapses and the mesh is the one without the copies
+    rooms = [renamed(room_block(1, 1, 1), f"r{k}.") for k in range(3)]
+    region = K.Setup([f for x in rooms for f in x], 0.0, None)
+    setups = [K.Setup(x, 0.0, None, region=region) for x in rooms]
+    for s in setups:
+        polys, labels = bounded(s)
+        copied = [p[:1] + [p[0]] + p[1:] for p in polys]
+        copied_labels = [lb[:1] + lb[:1] + lb[1:] for lb in labels]
+        same_mesh(assemble(s, copied, copied_labels), assemble(s, polys, labels))
+
+
+@pytest.mark.parametrize("seed", range(6))
+def test_sets_touched_by_fusion(seed):
+    # faces with collapsed edges and pinched loops in several sets at once: each mesh is
+    # still the one of its own set
+    rng = random.Random(seed)
+    sets = [renamed(room_block(1, 1, 1), "r."), renamed(tangent_polytope(12)[0], "p."),
+            renamed(room_block(2, 1, 1), "b.")]
+    region = K.Setup([f for x in sets for f in x], 0.0, None)
+    setups = [K.Setup(x, 0.0, None, region=region) for x in sets]
+    results = [with_near_copies(*bounded(s), region.merge, rng) for s in setups]
+    many = assemble_many(setups, [r[0] for r in results], [r[1] for r in results])
+    for s, (polys, labels), m in zip(setups, results, many):
+        same_mesh(m, assemble(s, polys, labels))

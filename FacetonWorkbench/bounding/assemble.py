@@ -20,12 +20,13 @@ Steps
 
 from __future__ import annotations
 
-from itertools import accumulate, chain
+from itertools import accumulate, chain, compress
 
 import numpy as np
 
 from . import polygon as P
-from .mesh import Mesh, components, half_edges, propagate, signed_volumes
+from .mesh import (Mesh, components, cross, half_edges, norms, propagate, signed_volumes,
+                   sum_axis1, take_rows)
 from .spatial import clusters
 
 
@@ -109,12 +110,11 @@ def _padded(n, polys, labels):
         polys, labels = [polys[i] for i in keep], [labels[i] for i in keep]
     total = int(cnt.sum())
     if total:
-        rows = np.repeat(np.arange(n), cnt)
-        cols = np.arange(total) - np.repeat(np.cumsum(cnt) - cnt, cnt)
+        valid = np.arange(width) < cnt[:, None]  # the slots in row order
         # (the floats one by one: fromiter is quicker than converting a list of tuples)
-        V[rows, cols] = np.fromiter(chain.from_iterable(chain.from_iterable(polys)), dtype=float,
-                                    count=3 * total).reshape(total, 3)
-        L[rows, cols] = np.fromiter(chain.from_iterable(labels), dtype=np.int64, count=total)
+        V[valid] = np.fromiter(chain.from_iterable(chain.from_iterable(polys)), dtype=float,
+                               count=3 * total).reshape(total, 3)
+        L[valid] = np.fromiter(chain.from_iterable(labels), dtype=np.int64, count=total)
     return V, cnt, L
 
 
@@ -126,10 +126,10 @@ def _assemble(setup, V, cnt, L, sets: _Sets | None = None) -> list:
     idx = np.arange(width)[None, :]
     valid = idx < cnt[:, None]
     nxt = np.where(idx + 1 < cnt[:, None], idx + 1, 0)
-    Vn = V[np.arange(n)[:, None], nxt]
-    area = 0.5 * np.abs(np.einsum("kc,kc->k", np.where(valid[:, :, None], cross(V, Vn), 0.0)
-                                  .sum(axis=1), setup.N))
-    perimeter = np.where(valid, np.linalg.norm(Vn - V, axis=2), 0.0).sum(axis=1)
+    Vn = take_rows(V, nxt)
+    newell = sum_axis1(np.where(valid[:, :, None], cross(V, Vn), 0.0))  # twice the vector area
+    area = 0.5 * np.abs(np.einsum("kc,kc->k", newell, setup.N))
+    perimeter = np.where(valid, norms(Vn - V), 0.0).sum(axis=1)
     good = (cnt >= 3) & (area > setup.merge * perimeter)
     empty = np.nonzero(~good)[0].tolist()
     rows = np.nonzero(good)[0]
@@ -140,7 +140,7 @@ def _assemble(setup, V, cnt, L, sets: _Sets | None = None) -> list:
 
     # 1-2. fuse vertices (never across sets)
     vmask = valid[rows]
-    flat = V[rows][vmask]
+    flat = V.take(rows, 0)[vmask]
     flat_set = np.repeat(set_of[rows], cnt[rows])
     lab = clusters(flat, setup.merge, None if nsets == 1 else flat_set)
     # a cluster is labelled with its smallest member, which is labelled with itself: the
@@ -149,25 +149,24 @@ def _assemble(setup, V, cnt, L, sets: _Sets | None = None) -> list:
     roots = lab == np.arange(len(lab))
     uniq = np.flatnonzero(roots)
     inverse = (np.cumsum(roots) - 1)[lab]
-    verts = flat[uniq]
+    verts = flat.take(uniq, 0)
     ids = np.full((len(rows), width), -1, dtype=np.int64)
     ids[vmask] = inverse
     rc = cnt[rows]
-    nid = ids[np.arange(len(rows))[:, None], nxt[rows]]
-    collapsed = ((ids == nid) & vmask).any(axis=1)
-    ids_l = ids.tolist()
-    labs_l = L[rows].tolist()
-    rc_l, collapsed_l = rc.tolist(), collapsed.tolist()
-    faces, flabels, owners_idx = [], [], []
-    for k, i in enumerate(rows.tolist()):
-        m = rc_l[k]
-        f = ids_l[k][:m]
-        labs = labs_l[k][:m]
-        if not collapsed_l[k] and len(set(f)) == m:
-            faces.append(f)  # untouched by fusion: width checked above
-            flabels.append(labs)
-            owners_idx.append(i)
-            continue
+    Lr = L.take(rows, 0)
+    # a face is touched by fusion when two of its corners fused (a collapsed edge or a
+    # pinched loop): its sorted ids repeat (the -1 padding aside)
+    srt = np.sort(ids, axis=1)
+    touched = ((srt[:, 1:] == srt[:, :-1]) & (srt[:, 1:] >= 0)).any(axis=1)
+    rows_l, rc_l = rows.tolist(), rc.tolist()
+    faces = [f[:m] for f, m in zip(ids.tolist(), rc_l)]
+    flabels = [labs[:m] for labs, m in zip(Lr.tolist(), rc_l)]
+    owners_idx = list(rows_l)
+    # the faces' corners as flat arrays (see _corners), while the faces are the rows
+    corners = (rc, inverse, Lr[vmask])
+    at = 0  # a touched row's face in the lists: its row, shifted by the loops before it
+    for k in np.flatnonzero(touched).tolist():
+        i, f, labs, m = rows_l[k], faces[at + k], flabels[at + k], rc_l[k]
         # drop collapsed edges (consecutive equal ids), split pinched loops, drop slivers
         out_ids = [f[j] for j in range(m) if f[j] != f[j + 1 - m]]
         out_labs = [labs[j] for j in range(m) if f[j] != f[j + 1 - m]]
@@ -175,25 +174,19 @@ def _assemble(setup, V, cnt, L, sets: _Sets | None = None) -> list:
                  if _wide(verts, lp[0], setup.N[i], setup.merge)]
         if not loops:
             empty.append(i)
-        for ids_, labs_ in loops:
-            faces.append(ids_)
-            flabels.append(labs_)
-            owners_idx.append(i)
+        faces[at + k:at + k + 1] = [ids_ for ids_, _ in loops]
+        flabels[at + k:at + k + 1] = [labs_ for _, labs_ in loops]
+        owners_idx[at + k:at + k + 1] = [i] * len(loops)
+        at += len(loops) - 1
+        corners = None
 
     # 3. T-junctions
-    _insert_t_vertices(setup, verts, faces, flabels, owners_idx)
+    if _insert_t_vertices(setup, verts, faces, flabels, owners_idx, corners):
+        corners = None
 
     # 4. orientation
-    _orient(verts, faces, flabels)
+    _orient(verts, faces, flabels, corners)
     return _split(setup, sets, set_of, verts, flat_set[uniq], faces, flabels, owners_idx, empty)
-
-
-def cross(a, b):
-    """``np.cross`` of arrays of 3-vectors (last axis): the same products and differences,
-    in fewer numpy calls."""
-    a0, a1, a2 = a[..., 0], a[..., 1], a[..., 2]
-    b0, b1, b2 = b[..., 0], b[..., 1], b[..., 2]
-    return np.stack([a1 * b2 - a2 * b1, a2 * b0 - a0 * b2, a0 * b1 - a1 * b0], axis=-1)
 
 
 def _split(setup, sets, set_of, verts, vert_set, faces, flabels, owners_idx, empty) -> list:
@@ -204,31 +197,37 @@ def _split(setup, sets, set_of, verts, vert_set, faces, flabels, owners_idx, emp
     # index the two entries appended at the end
     table = list(names) + [_source(P.GROUND, names), _source(P.BOX, names)]
     assert table[P.BOX] == "" and table[P.GROUND] == "ground"
+    # every face's edge sources (and box flag, and owner name) in one pass, then cut per face
+    ends = list(accumulate(map(len, flabels)))
+    cuts = list(zip([0] + ends, ends))
+    flat = list(map(table.__getitem__, chain.from_iterable(flabels)))
+    sources = [tuple(flat[a:b]) for a, b in cuts]
+    is_box = [P.BOX in labs for labs in flabels]
+    owners = list(map(names.__getitem__, owners_idx))
     if sets is None:
-        parts = [(0, len(faces), 0, len(verts), 0, empty)]
+        parts = [(0, len(faces), 0, len(verts), empty)]
     else:
-        face_set = set_of[np.asarray(owners_idx, dtype=np.int64)]
+        face_set = set_of.take(np.asarray(owners_idx, dtype=np.int64))
         nsets = sets.nsets
-        fstart = np.searchsorted(face_set, np.arange(nsets + 1))
+        fstart = np.searchsorted(face_set, np.arange(nsets + 1)).tolist()
         vstart = np.searchsorted(vert_set, np.arange(nsets + 1))
+        vs = vstart.tolist()
         empties = [[] for _ in range(nsets)]
         for i in empty:
             empties[set_of[i]].append(i)
-        parts = [(int(fstart[k]), int(fstart[k + 1]), int(vstart[k]), int(vstart[k + 1]),
-                  int(sets.offsets[k]), empties[k]) for k in range(nsets)]
-    # every edge's source in one pass, then cut per face
-    flat = list(map(table.__getitem__, chain.from_iterable(flabels)))
-    ends = list(accumulate(map(len, flabels)))
-    sources = [tuple(flat[a:b]) for a, b in zip([0] + ends, ends)]
+        parts = [(fstart[k], fstart[k + 1], vs[k], vs[k + 1], empties[k]) for k in range(nsets)]
+        # vertex ids relative to the first vertex of their set: all at once, then cut
+        sizes = np.fromiter(map(len, faces), dtype=np.int64, count=len(faces))
+        ids = np.fromiter(chain.from_iterable(faces), dtype=np.int64, count=int(sizes.sum()))
+        ids = (ids - np.repeat(vstart.take(face_set), sizes)).tolist()
+        faces = [ids[a:b] for a, b in cuts]
     out = []
-    for f0, f1, v0, v1, o, emp in parts:
-        fl = flabels[f0:f1]
-        box = tuple(fi for fi, labs in enumerate(fl) if P.BOX in labs)
+    for f0, f1, v0, v1, emp in parts:
         # (Mesh makes the faces tuples)
-        fs = faces[f0:f1] if v0 == 0 else [[v - v0 for v in f] for f in faces[f0:f1]]
-        out.append(Mesh(verts[v0:v1], fs, [names[i] for i in owners_idx[f0:f1]], box_faces=box,
+        out.append(Mesh(verts[v0:v1], faces[f0:f1], owners[f0:f1],
+                        box_faces=tuple(compress(range(f1 - f0), is_box[f0:f1])),
                         edge_sources=sources[f0:f1],
-                        empty=tuple(sorted(names[i] for i in emp))))
+                        empty=tuple(sorted(map(names.__getitem__, emp)))))
     return out
 
 
@@ -254,15 +253,22 @@ def _wide(verts, ids, normal, merge):
     return area > merge * perimeter
 
 
-def _t_candidates(setup, verts, faces, flabels, owners_idx):
+def _corners(faces, flabels):
+    """The corners of all faces as flat arrays, face after face: (vertices per face, vertex
+    ids, edge labels)."""
+    sizes = np.fromiter(map(len, faces), dtype=np.int64, count=len(faces))
+    total = int(sizes.sum())
+    return (sizes, np.fromiter(chain.from_iterable(faces), dtype=np.int64, count=total),
+            np.fromiter(chain.from_iterable(flabels), dtype=np.int64, count=total))
+
+
+def _t_candidates(setup, verts, corners, owners_idx):
     """(face, vertex) pairs where the vertex, taken from a face that bounds this face or
     that this face bounds, lies on this face's plane but is not one of its corners."""
-    nf = len(faces)
-    sizes = np.array(list(map(len, faces)), dtype=np.int64)
+    sizes, fv_vert, fv_lab = corners
+    nf = len(sizes)
     starts = np.cumsum(sizes) - sizes
     fv_face = np.repeat(np.arange(nf), sizes)
-    fv_vert = np.fromiter(chain.from_iterable(faces), dtype=np.int64, count=int(sizes.sum()))
-    fv_lab = np.fromiter(chain.from_iterable(flabels), dtype=np.int64, count=len(fv_vert))
     face_of = np.full(setup.n + 1, -1, dtype=np.int64)
     face_of[np.asarray(owners_idx, dtype=np.int64)] = np.arange(nf)
     other = face_of[np.where(fv_lab >= 0, fv_lab, setup.n)]
@@ -274,7 +280,7 @@ def _t_candidates(setup, verts, faces, flabels, owners_idx):
     # every vertex of face b is a candidate for face a
     cnt = sizes[b]
     owner = np.repeat(np.arange(len(a)), cnt)
-    pos = np.arange(int(cnt.sum())) - np.repeat(np.cumsum(cnt) - cnt, cnt) + np.repeat(starts[b], cnt)
+    pos = np.arange(int(cnt.sum())) + np.repeat(starts[b] - (np.cumsum(cnt) - cnt), cnt)
     cf, cv = a[owner], fv_vert[pos]
     # not one of the face's own corners (np.isin, by a binary search in the sorted corners):
     # tested first, as faces that bound each other share most of their corners
@@ -293,40 +299,42 @@ def _t_candidates(setup, verts, faces, flabels, owners_idx):
 def _unique(x):
     """``np.unique(x)`` for an int array, in fewer steps."""
     x = np.sort(x)
-    return x[np.r_[True, x[1:] != x[:-1]]] if len(x) else x
+    return x[np.concatenate(([True], x[1:] != x[:-1]))] if len(x) else x
 
 
-def _insert_t_vertices(setup, verts, faces, flabels, owners_idx):
+def _insert_t_vertices(setup, verts, faces, flabels, owners_idx, corners=None) -> bool:
     """Put every T-candidate (:func:`_t_candidates`) into the edge of its face that it lies
     inside of: within ``merge`` of the edge's line, more than ``merge`` from both ends; a
     vertex near two edges (at a corner) goes into the nearest. Vectorised over all
-    (candidate, edge) pairs at once; only the faces that gain a vertex are rebuilt."""
+    (candidate, edge) pairs at once; only the faces that gain a vertex are rebuilt.
+    ``corners``: the faces' :func:`_corners` when the caller has them. Returns True when
+    a face gained a vertex."""
     if not faces:
-        return
-    cf, cv = _t_candidates(setup, verts, faces, flabels, owners_idx)
+        return False
+    if corners is None:
+        corners = _corners(faces, flabels)
+    cf, cv = _t_candidates(setup, verts, corners, owners_idx)
     if len(cf) == 0:
-        return
+        return False
     tol = setup.merge
-    nf = len(faces)
-    sizes = np.fromiter((len(f) for f in faces), dtype=np.int64, count=nf)
+    sizes, fv = corners[:2]
     starts = np.cumsum(sizes) - sizes
-    fv = np.fromiter(chain.from_iterable(faces), dtype=np.int64, count=int(sizes.sum()))
     nxt = np.arange(1, len(fv) + 1)
     nxt[starts + sizes - 1] = starts
     # every (candidate, edge of its face) pair; edges by their global slot in fv
     m = sizes[cf]
     cand = np.repeat(np.arange(len(cf)), m)
     slot = np.arange(int(m.sum())) - np.repeat(np.cumsum(m) - m, m) + np.repeat(starts[cf], m)
-    A = verts[fv[slot]]
-    E = verts[fv[nxt[slot]]] - A
+    A = verts.take(fv[slot], 0)
+    E = verts.take(fv[nxt[slot]], 0) - A
     L2 = np.einsum("ij,ij->i", E, E)
-    C = verts[cv[cand]]
+    C = verts.take(cv[cand], 0)
     t = np.einsum("ij,ij->i", C - A, E) / L2
-    dist = np.linalg.norm(C - (A + t[:, None] * E), axis=1)
+    dist = norms(C - (A + t[:, None] * E))
     edge_len = np.sqrt(L2)
     hit = (dist <= tol) & (t * edge_len > tol) & ((1.0 - t) * edge_len > tol)
     if not hit.any():
-        return
+        return False
     h = np.flatnonzero(hit)
     # a vertex goes into one edge only: the nearest, the first on ties (pairs are in edge order)
     o = np.lexsort((h, dist[h], cand[h]))
@@ -354,21 +362,23 @@ def _insert_t_vertices(setup, verts, faces, flabels, owners_idx):
                 new_labs.append(labs[e])
         faces[fi] = new_ids
         flabels[fi] = new_labs
+    return True
 
 
-def _orient(verts, faces, flabels):
+def _orient(verts, faces, flabels, corners=None):
     """Consistent winding per component, outward for closed ones (vectorised).
 
     Each face gets a parity relative to the lowest-numbered face of its component: whether
     its winding must be reversed to agree across every manifold edge (two half-edges of
     two faces; a pair running the edge the same way needs one of them reversed). A closed
     component whose signed volume then comes out negative is reversed as a whole.
+    ``corners``: the faces' :func:`_corners` when the caller has them.
     """
     nf = len(faces)
     if nf == 0:
         return
-    he = half_edges(faces)
-    order = np.argsort(he.group, kind="stable")
+    he = half_edges(faces, None if corners is None else corners[:2])
+    order = he.order
     g = he.group[order]
     pair = (g[1:] == g[:-1]) & (he.size[order[:-1]] == 2)
     h1, h2 = order[:-1][pair], order[1:][pair]

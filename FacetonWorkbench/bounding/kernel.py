@@ -65,15 +65,15 @@ fails for good, and the result is the same as processing every pair in order.
 from __future__ import annotations
 
 import math
-from itertools import chain
+from itertools import accumulate, chain
 from typing import List, Sequence
 
 import numpy as np
 
 from . import polygon as P
-from .assemble import assemble, assemble_arrays, cross
+from .assemble import assemble, assemble_arrays
 from .faceton import Faceton
-from .mesh import Mesh
+from .mesh import Mesh, cross, norms, sum_axis1, take_rows
 from .spatial import neighbours, pairs_within, triu_pairs
 
 #: below this many facetons all pairs are generated at once (cheaper than bands)
@@ -136,12 +136,13 @@ class Setup:
         s.names = [self.names[i] for i in rows]
         s.n = len(rows)
         idx = np.asarray(rows, dtype=np.int64)
-        s.P, s.N, s.D = self.P[idx], self.N[idx], self.D[idx]
+        # (take: the same rows as fancy indexing, quicker on small arrays)
+        s.P, s.N, s.D = self.P.take(idx, 0), self.N.take(idx, 0), self.D.take(idx)
         s.ground = self.ground
         s.box_lo, s.box_hi = self.box_lo.copy(), self.box_hi.copy()
         s.scale, s.eps, s.merge, s.quantum = self.scale, self.eps, self.merge, self.quantum
         s.rank = np.empty(s.n, dtype=np.int64)
-        s.rank[np.argsort(self.rank[idx], kind="stable")] = np.arange(s.n)
+        s.rank[np.argsort(self.rank.take(idx), kind="stable")] = np.arange(s.n)
         return s
 
     def _geometric_rank(self) -> np.ndarray:
@@ -174,7 +175,7 @@ def _basis(normals: np.ndarray):
     """Orthonormal (e1, e2) per normal with e1 x e2 = n."""
     helper = np.where(np.abs(normals[:, [0]]) < 0.9, [[1.0, 0.0, 0.0]], [[0.0, 1.0, 0.0]])
     e1 = cross(normals, helper)
-    e1 /= np.linalg.norm(e1, axis=1, keepdims=True)
+    e1 /= norms(e1)[:, None]
     return e1, cross(normals, e1)
 
 
@@ -276,19 +277,19 @@ def initial_arrays(setup: Setup):
     hit = (along > 0) & (num >= -slack) & (num <= along + slack)
     t = np.minimum(np.maximum(np.where(hit, num, 0.0) / np.where(hit, along, 1.0), 0.0), 1.0)
     pts = np.repeat(c0[None, :, :], n, axis=0)
-    rows = np.arange(n)[:, None]
-    pts[rows, np.arange(12)[None, :], axis[None, :]] += t * length[None, :]
+    pts.reshape(n, 36)[:, np.arange(12) * 3 + axis] += t * length[None, :]
     cnt = hit.sum(axis=1)
     # wind by angle about the centroid, in the (e1, e2) basis of each plane (e1 x e2 = n)
+    # (the mask cast to float once: several times quicker than a cast inside the multiply)
     e1, e2 = _basis(N)
-    cen = (pts * hit[:, :, None]).sum(axis=1) / np.maximum(cnt, 1)[:, None]
+    cen = sum_axis1(pts * hit.astype(float)[:, :, None]) / np.maximum(cnt, 1)[:, None]
     rel = pts - cen[:, None, :]
     ang = np.where(hit, np.arctan2(np.einsum("kvc,kc->kv", rel, e2),
                                    np.einsum("kvc,kc->kv", rel, e1)), np.inf)
     order = np.argsort(ang, axis=1, kind="stable")
     width = max(int(cnt.max()), 3)
     order = order[:, :width]
-    V = pts[rows, order]
+    V = take_rows(pts, order)
     # faces each corner lies on: its edge's two, and an end face when it is at a corner
     # (face f lies across coordinate f // 2; distinct bits, so their sum is their union)
     near = np.abs(V[:, :, [0, 0, 1, 1, 2, 2]] - faces) <= setup.merge
@@ -298,7 +299,7 @@ def initial_arrays(setup: Setup):
     idx = np.arange(width)[None, :]
     valid = idx < cnt[:, None]
     nxt = np.where(idx + 1 < cnt[:, None], idx + 1, 0)
-    gap = np.linalg.norm(V[rows, nxt] - V, axis=2)
+    gap = norms(take_rows(V, nxt) - V)
     for i in np.nonzero(((gap <= setup.merge) & valid).any(axis=1))[0].tolist():
         m = int(cnt[i])
         keep = [0]          # the first corner of each run of fused corners
@@ -329,7 +330,7 @@ def _face_labels(on, cnt, setup: Setup):
     width = on.shape[1]
     idx = np.arange(width)[None, :]
     nxt = np.where(idx + 1 < cnt[:, None], idx + 1, 0)
-    common = on & on[np.arange(len(on))[:, None], nxt]
+    common = on & take_rows(on, nxt)
     lowest = common & -common                                   # lowest set bit
     ground_face = setup.ground >= setup.box_lo[2]
     return np.where((lowest == 32) & ground_face, P.GROUND, P.BOX).astype(np.int64)
@@ -338,10 +339,14 @@ def _face_labels(on, cnt, setup: Setup):
 def initial_polygons(setup: Setup):
     """:func:`initial_arrays` as Python polygon lists (vertex tuples, edge labels)."""
     V, cnt, lab = initial_arrays(setup)
-    Vl, Ll, cl = V.tolist(), lab.tolist(), cnt.tolist()
-    polys = [list(map(tuple, Vl[i][:cl[i]])) for i in range(setup.n)]
-    labels = [Ll[i][:cl[i]] for i in range(setup.n)]
-    return polys, labels
+    # all the corners at once, as tuples (zip of the coordinate columns: no list per corner
+    # as V.tolist() makes), then cut per polygon
+    valid = np.arange(V.shape[1])[None, :] < cnt[:, None]
+    corners = list(zip(*V[valid].T.tolist()))
+    labs = lab[valid].tolist()
+    ends = list(accumulate(cnt.tolist()))
+    cuts = list(zip([0] + ends, ends))
+    return [corners[a:b] for a, b in cuts], [labs[a:b] for a, b in cuts]
 
 
 # -- the loop -------------------------------------------------------------------------------
@@ -900,7 +905,7 @@ def _ready(a, b, n):
 def _pairs(setup: Setup):
     """Every pair (ii, jj), ii < jj, with its distance and the distance in quanta."""
     ii, jj = triu_pairs(setup.n)
-    diff = setup.P[ii] - setup.P[jj]
+    diff = setup.P.take(ii, 0) - setup.P.take(jj, 0)  # (take: the same rows, quicker)
     dist = np.sqrt(np.einsum("ij,ij->i", diff, diff))
     return ii, jj, dist, np.rint(dist / setup.quantum).astype(np.int64)
 

@@ -175,6 +175,39 @@ class Mesh:
         }
 
 
+# -- array helpers, shared with the kernel and its assembly ---------------------------------
+def cross(a, b):
+    """``np.cross`` of arrays of 3-vectors (last axis): the same products and differences,
+    in fewer numpy calls."""
+    a0, a1, a2 = a[..., 0], a[..., 1], a[..., 2]
+    b0, b1, b2 = b[..., 0], b[..., 1], b[..., 2]
+    return np.stack([a1 * b2 - a2 * b1, a2 * b0 - a0 * b2, a0 * b1 - a1 * b0], axis=-1)
+
+
+def norms(d):
+    """``np.linalg.norm(d, axis=-1)`` of arrays of 3-vectors: the same squares added in the
+    same order (first to last), written out, as numpy's reduction over so short an axis is
+    several times slower."""
+    x, y, z = d[..., 0], d[..., 1], d[..., 2]
+    return np.sqrt(x * x + y * y + z * z)
+
+
+def take_rows(a, cols):
+    """``a[np.arange(len(a))[:, None], cols]`` (entries ``cols[i]`` of each row i of ``a``,
+    shape (n, w, ...)) by one ``take`` from the flattened rows: the same entries, several
+    times quicker than that fancy indexing."""
+    n, w = a.shape[:2]
+    at = (np.arange(n)[:, None] * w + cols).ravel()
+    return a.reshape((n * w,) + a.shape[2:]).take(at, 0).reshape(cols.shape + a.shape[2:])
+
+
+def sum_axis1(x):
+    """``x.sum(axis=1)`` of an (n, w, ...) array: numpy adds the w entries of each sum one
+    after the other either way (the same bits), but over a (w, n, ...) copy each step adds
+    whole contiguous rows, several times quicker than reducing the strided middle axis."""
+    return np.swapaxes(x, 0, 1).copy().sum(axis=0)
+
+
 # -- vectorised topology, shared with the kernel's assembly ---------------------------------
 @dataclass(frozen=True)
 class HalfEdges:
@@ -188,21 +221,56 @@ class HalfEdges:
     starts: np.ndarray  # index of each face's first half-edge
     group: np.ndarray   # undirected edge id per half-edge
     size: np.ndarray    # half-edges on that undirected edge, per half-edge
+    order: np.ndarray   # the half-edges sorted by group (stable)
 
 
-def half_edges(faces) -> HalfEdges:
+def half_edges(faces, flat=None) -> HalfEdges:
+    """The half-edge table of ``faces``; ``flat``: (vertices per face, all the faces'
+    vertex ids one face after the other) as arrays, when the caller has them."""
     nf = len(faces)
-    sizes = np.fromiter((len(f) for f in faces), dtype=np.int64, count=nf)
+    if flat is None:
+        sizes = np.fromiter(map(len, faces), dtype=np.int64, count=nf)
+        a = np.fromiter(chain.from_iterable(faces), dtype=np.int64, count=int(sizes.sum()))
+    else:
+        sizes, a = flat
     starts = np.cumsum(sizes) - sizes
     face = np.repeat(np.arange(nf), sizes)
-    a = np.fromiter(chain.from_iterable(faces), dtype=np.int64, count=int(sizes.sum()))
     nxt = np.arange(len(a)) + 1
     nxt[starts + sizes - 1] = starts
     b = a[nxt]
     nv = int(max(a.max(), b.max())) + 1 if len(a) else 1
     key = np.minimum(a, b) * nv + np.maximum(a, b)
-    _, group, counts = np.unique(key, return_inverse=True, return_counts=True)
-    return HalfEdges(face, a, b, sizes, starts, group, counts[group])
+    # np.unique(key, return_inverse=True, return_counts=True), keeping its sort (stable,
+    # so that it is also the stable sort by group, which the callers need)
+    order = np.argsort(key, kind="stable")
+    sk = key[order]
+    first = np.empty(len(sk), dtype=bool)
+    first[:1] = True
+    np.not_equal(sk[1:], sk[:-1], out=first[1:])
+    sorted_group = np.cumsum(first) - 1
+    group = np.empty(len(sk), dtype=np.int64)
+    group[order] = sorted_group
+    return HalfEdges(face, a, b, sizes, starts, group, np.bincount(sorted_group).take(group),
+                     order)
+
+
+class MinAt:
+    """``np.minimum.at(out, index, values)`` for one ``index`` used again and again (the
+    rounds of a label propagation): the index is sorted once, and each call takes the
+    minimum of each target's values by ``np.minimum.reduceat`` over the sorted values,
+    several times quicker than numpy's unbuffered ``ufunc.at``. A minimum is exact, so
+    the result is the same whatever the order."""
+
+    def __init__(self, index: np.ndarray):
+        self.order = np.argsort(index, kind="stable")
+        s = index[self.order]
+        self.starts = np.flatnonzero(np.concatenate(([True], s[1:] != s[:-1]))) if len(s) else s
+        self.targets = s[self.starts]
+
+    def __call__(self, out: np.ndarray, values: np.ndarray) -> None:
+        if len(self.order):
+            t = self.targets
+            out[t] = np.minimum(out[t], np.minimum.reduceat(values[self.order], self.starts))
 
 
 def propagate(n: int, src: np.ndarray, dst: np.ndarray, flip: np.ndarray | None = None):
@@ -214,18 +282,19 @@ def propagate(n: int, src: np.ndarray, dst: np.ndarray, flip: np.ndarray | None 
     (where the links disagree, as on a non-orientable surface, one of them wins).
     Returns (root per node, parity per node).
     """
-    label = np.arange(n)
-    parity = np.zeros(n, dtype=np.int64)
-    f = np.zeros(len(src), dtype=np.int64) if flip is None else flip
+    # one int per node, label * 2 + parity: a link offers code[src] ^ flip (the parity is
+    # the low bit), and the smallest code wins, as the smallest (label, parity) pair would
+    code = np.arange(n) * 2
+    f = 0 if flip is None else flip
+    min_at = MinAt(dst)
     for _ in range(4 * n + 4):
-        cand = label * 2 + parity
-        np.minimum.at(cand, dst, label[src] * 2 + (parity[src] ^ f))
-        lab, par = cand // 2, cand % 2
-        lab, par = lab[lab], par ^ par[lab]  # jump: the root's root
-        if np.array_equal(lab, label) and np.array_equal(par, parity):
+        cand = code.copy()
+        min_at(cand, code.take(src) ^ f)
+        new = cand.take(cand >> 1) ^ (cand & 1)  # jump: the root's root, parities combined
+        if np.array_equal(new, code):
             break
-        label, parity = lab, par
-    return label, parity
+        code = new
+    return code >> 1, code & 1
 
 
 def components(he: HalfEdges, nf: int):
@@ -234,13 +303,16 @@ def components(he: HalfEdges, nf: int):
     Components are numbered by their lowest face; one is closed when every edge of it is
     shared by exactly two half-edges of two different faces.
     """
-    order = np.argsort(he.group, kind="stable")
+    order = he.order
     g = he.group[order]
     same = g[1:] == g[:-1]
     f1, f2 = he.face[order[:-1]][same], he.face[order[1:]][same]
     root, _ = propagate(nf, np.concatenate([f1, f2]), np.concatenate([f2, f1]))
-    roots, comp = np.unique(root, return_inverse=True)
-    closed = np.ones(len(roots), dtype=bool)
+    # a component's root is its lowest face, its own root: np.unique(root,
+    # return_inverse=True) is the roots in order, and each face's position among them
+    is_root = root == np.arange(nf)
+    comp = (np.cumsum(is_root) - 1).take(root)
+    closed = np.ones(int(np.count_nonzero(is_root)), dtype=bool)
     closed[comp[he.face[he.size != 2]]] = False
     closed[comp[f1[f1 == f2]]] = False  # an edge used twice by one face
     return comp, closed
@@ -256,8 +328,9 @@ def signed_volumes(vertices: np.ndarray, he: HalfEdges, comp: np.ndarray, ncomp:
     first = np.repeat(he.starts, ntri)
     k = np.arange(int(ntri.sum())) - np.repeat(np.cumsum(ntri) - ntri, ntri)
     v = np.asarray(vertices, dtype=float)
-    p0, p1, p2 = v[he.a[first]], v[he.a[first + k + 1]], v[he.a[first + k + 2]]
-    vol = np.einsum("ij,ij->i", p0, np.cross(p1, p2)) / 6.0
+    a = he.a
+    p0, p1, p2 = v.take(a[first], 0), v.take(a[first + k + 1], 0), v.take(a[first + k + 2], 0)
+    vol = np.einsum("ij,ij->i", p0, cross(p1, p2)) / 6.0
     if flip is not None:
         vol = np.where(flip[tri_face], -vol, vol)
     return np.bincount(comp[tri_face], weights=vol, minlength=ncomp)

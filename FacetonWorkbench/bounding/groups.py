@@ -405,8 +405,9 @@ def _row_ids(A: np.ndarray) -> np.ndarray:
 
 
 class _Context:
-    def __init__(self, root: Group, ground: float, margin):
-        fs = root.facetons()
+    def __init__(self, root: Group, ground: float, margin, facetons=None):
+        """``facetons``: ``root.facetons()`` when the caller has it (one walk of the tree)."""
+        fs = root.facetons() if facetons is None else facetons
         self.setup = K.Setup(fs, ground, margin)  # the plain kernel's region and tolerances
         s = self.setup
         self.ground = s.ground
@@ -718,10 +719,11 @@ def bound_group(root: Group, ground: float = 0.0, margin: float | None = None,
     ground = float(ground)
     if not math.isfinite(ground):
         raise ValueError(f"bound: ground must be finite, got {ground!r}")
-    for g in root.groups():
+    groups, facetons = _walk_tree(root)
+    for g in groups:
         if g is not root and g.kernel is None:
             raise ValueError(f"group {g.name!r}: has no kernel (only the root may omit it)")
-    if not root.facetons():
+    if not facetons:
         return Mesh(np.zeros((0, 3)), [], [])
     t0 = time.perf_counter()
     if root.is_leaf:
@@ -730,7 +732,17 @@ def bound_group(root: Group, ground: float = 0.0, margin: float | None = None,
             stats.update({"groups": 1, "leaf_seconds": time.perf_counter() - t0})
         return mesh
     with _no_cyclic_gc():
-        return _bound_tree(root, ground, margin, stats, t0)
+        return _bound_tree(root, ground, margin, stats, t0, groups, facetons)
+
+
+def _walk_tree(root: Group):
+    """``root.groups()`` and ``root.facetons()`` (both depth first) from one walk of the
+    tree: each walk goes through a generator node by node, a good part of a millisecond
+    for the benchmark's tree when done for each list."""
+    groups, facetons = [], []
+    for n in root._walk():
+        (groups if isinstance(n, Group) else facetons).append(n)
+    return groups, facetons
 
 
 @contextmanager
@@ -751,13 +763,15 @@ def _no_cyclic_gc():
             gc.enable()
 
 
-def _bound_tree(root: Group, ground: float, margin, stats, t0) -> Mesh:
-    """:func:`bound_group` for a tree that is not a leaf."""
-    ctx = _Context(root, ground, margin)
+def _bound_tree(root: Group, ground: float, margin, stats, t0, groups, facetons) -> Mesh:
+    """:func:`bound_group` for a tree that is not a leaf; ``groups`` and ``facetons``: the
+    tree's (:func:`_walk_tree`)."""
+    ctx = _Context(root, ground, margin, facetons)
+    ctx.members = {}  # id(group) -> its facetons' indices, depth first (set by _bound_node)
     # every leaf of the tree (leaf groups, and the loose facetons of the other groups) is
     # bounded by the plain kernel first, all in one batch
     leaves = []
-    for g in root.groups():
+    for g in groups:
         loose = [c for c in g.children if isinstance(c, Faceton)]
         if loose:
             leaves.append((g, loose))
@@ -773,21 +787,30 @@ def _bound_tree(root: Group, ground: float, margin, stats, t0) -> Mesh:
 
 
 def _bound_node(ctx: _Context, g: Group) -> Mesh:
-    """The mesh of group ``g``: leaves by the plain kernel (G2), others by pairs of units."""
+    """The mesh of group ``g``: leaves by the plain kernel (G2), others by pairs of units.
+    Also sets ``ctx.members[id(g)]``: the indices of ``g.facetons()``, built from those of
+    its child groups (rather than a walk of each child's subtree)."""
     ctx.stats["groups"] += 1
+    index = ctx.index
     if g.is_leaf:
+        ctx.members[id(g)] = [index[f.name] for f in g.children]
         return ctx.leaf[id(g)]
     loose = [c for c in g.children if isinstance(c, Faceton)]
     units = []
     if loose:
         m = ctx.leaf[id(g)]
-        idx = [ctx.index[f.name] for f in loose]
+        idx = [index[f.name] for f in loose]
         units.append(_Unit(ctx, m, idx, True, g.name, idx))
+    members = []  # in the order of g.facetons(): children in order, each group's depth first
     for c in g.children:
         if isinstance(c, Group):
             m = _bound_node(ctx, c)
-            units.append(_Unit(ctx, m, [ctx.index[c.kernel]], False, c.name,
-                               [ctx.index[f.name] for f in c.facetons()]))
+            cm = ctx.members[id(c)]
+            members += cm
+            units.append(_Unit(ctx, m, [index[c.kernel]], False, c.name, cm))
+        else:
+            members.append(index[c.name])
+    ctx.members[id(g)] = members
     t = time.perf_counter()
     only = m if len(units) == 1 else None
     units.sort(key=lambda u: u.rank)

@@ -421,6 +421,7 @@ class _Context:
         # facetons on one plane (normal and offset equal bit for bit) share a plane id
         self.plane_id = _row_ids(np.concatenate([self.N, self.D[:, None]], axis=1))
         self.nplanes = int(self.plane_id.max()) + 1 if len(self.plane_id) else 0
+        self.plane_of = self.plane_id.tolist()  # (the same ids as Python ints, for loops)
         self.stats = defaultdict(float)
         self._plane_keys = None
 
@@ -1868,7 +1869,15 @@ def _late_meet_kept(ctx: _Context, pc: "_Pieces", gr: "_Graph", dropped) -> bool
     reached, pieces, V = gr.reached, pc.pieces, pc.V
     Nt, D = ctx.Nt, ctx.plane_keys()[2]  # (D as floats)
     kept: Dict[int, list] = {}  # face -> the points of its kept pieces (once: ~20 cuts per face)
+    # partner facetons on one plane (normal and offset equal as numbers) give the same
+    # test: one per (face, plane) (the benchmark: 309 of 779; the answer is an any, so the
+    # order and repeats do not change it, nor does the sign of a zero in s)
+    plane_of, tested = ctx.plane_of, set()
     for fi, o in dropped:
+        key = (fi, plane_of[o])
+        if key in tested:
+            continue
+        tested.add(key)
         polys = kept.get(fi)
         if polys is None:
             polys = kept[fi] = [[V[i] for i in pieces[pi][0]] for pi in pc.by_face[fi] if reached[pi]]

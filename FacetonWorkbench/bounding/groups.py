@@ -2136,18 +2136,19 @@ class _Graph:
         planes: Dict[int, list] = {}  # face -> its cutting planes: (n0, n1, n2, d, cuts on it)
         if cuts:
             lg = pc.line_group
-            # the cuts by face and partner faceton: one plane test per partner
-            no = len(ctx.Nt)
-            by_owner: Dict[int, List[int]] = {}
+            # the cuts by face and cutting plane: one plane test per plane, as _build_arrays
+            # (partners on one plane: normal and offset equal as numbers, the same test)
+            no, plane_of = ctx.nplanes, ctx.plane_of
+            by_plane: Dict[int, List[int]] = {}
             for k, fo in enumerate(zip(cuts.face_arr[pc.side].tolist(), cuts.owners[1 - pc.side])):
-                key = fo[0] * no + fo[1]
-                ks = by_owner.get(key)
+                key = fo[0] * no + plane_of[fo[1]]
+                ks = by_plane.get(key)
                 if ks is None:
-                    by_owner[key] = [k]
+                    by_plane[key] = [k]
                 else:
                     ks.append(k)
             cn, cd = pc.cn, pc.cd
-            for key, ks in by_owner.items():
+            for key, ks in by_plane.items():
                 pl = cn[ks[0]] + (cd[ks[0]], ks)
                 fl = planes.get(key // no)
                 if fl is None:

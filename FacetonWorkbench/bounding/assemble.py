@@ -223,11 +223,12 @@ def _split(setup, sets, set_of, verts, vert_set, faces, flabels, owners_idx, emp
         faces = [ids[a:b] for a, b in cuts]
     out = []
     for f0, f1, v0, v1, emp in parts:
-        # (Mesh makes the faces tuples)
-        out.append(Mesh(verts[v0:v1], faces[f0:f1], owners[f0:f1],
-                        box_faces=tuple(compress(range(f1 - f0), is_box[f0:f1])),
-                        edge_sources=sources[f0:f1],
-                        empty=tuple(sorted(map(names.__getitem__, emp)))))
+        # (the parts are of the right types already: Python ints, strs, a float64 array;
+        # Mesh._trusted skips the public constructor's conversions, and makes faces tuples)
+        out.append(Mesh._trusted(verts[v0:v1], faces[f0:f1], owners[f0:f1],
+                                 box_faces=tuple(compress(range(f1 - f0), is_box[f0:f1])),
+                                 edge_sources=sources[f0:f1],
+                                 empty=tuple(sorted(map(names.__getitem__, emp)))))
     return out
 
 

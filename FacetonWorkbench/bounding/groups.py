@@ -467,7 +467,7 @@ def _plain_batch(ctx: _Context, sets: List[List[Faceton]]) -> List[Mesh]:
         return [_plain_in_region(ctx, x) for x in sets]
     index = ctx.index
     setup = ctx.setup.take([index[f.name] for x in sets for f in x])  # = ctx.leaf_setup
-    state = K.ListState(setup, *K.initial_polygons(setup))
+    state = K.ListState.initial(setup)
     # every pair inside each set, for all the sets of one size at once (a tree's leaves
     # are mostly a few sizes; the loop sorts the pairs, so their order here is free)
     sizes = [len(x) for x in sets]

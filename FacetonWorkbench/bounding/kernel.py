@@ -338,7 +338,11 @@ def _face_labels(on, cnt, setup: Setup):
 
 def initial_polygons(setup: Setup):
     """:func:`initial_arrays` as Python polygon lists (vertex tuples, edge labels)."""
-    V, cnt, lab = initial_arrays(setup)
+    return _polygon_lists(*initial_arrays(setup))
+
+
+def _polygon_lists(V, cnt, lab):
+    """Padded polygons as Python polygon lists (vertex tuples, edge labels)."""
     # all the corners at once, as tuples (zip of the coordinate columns: no list per corner
     # as V.tolist() makes), then cut per polygon
     valid = np.arange(V.shape[1])[None, :] < cnt[:, None]
@@ -571,7 +575,9 @@ class ListState(State):
     """The same loop on plain Python lists, for small scenes: below a few hundred pairs,
     numpy's per-call overhead costs more than the arithmetic it would vectorise."""
 
-    def __init__(self, setup: Setup, polys, labels):
+    def __init__(self, setup: Setup, polys, labels, radii=None):
+        """``radii``: the polygons' reach radii (:func:`polygon.radius`) when the caller
+        has them (:meth:`initial`)."""
         self.s = setup
         self.pts = list(map(tuple, setup.P.tolist()))
         self.nrm = list(map(tuple, setup.N.tolist()))
@@ -580,8 +586,21 @@ class ListState(State):
         self._polys = list(polys)
         self._labels = list(labels)
         self.cnt = [len(p) for p in self._polys]
-        self.r = [P.radius(p, self.pts[i]) if p else 0.0 for i, p in enumerate(self._polys)]
+        self.r = radii if radii is not None else \
+            [P.radius(p, self.pts[i]) if p else 0.0 for i, p in enumerate(self._polys)]
         self._stale = [0] * setup.n  # clips since the radius of a long polygon was measured
+
+    @classmethod
+    def initial(cls, setup: Setup) -> "ListState":
+        """The state of the initial polygons (:func:`initial_polygons`), their radii taken
+        on the padded arrays at once: the same products and sums as :func:`polygon.radius`,
+        element by element (so the same bits; the largest and its square root are exact
+        choices and correctly rounded), without a Python loop per polygon."""
+        V, cnt, lab = initial_arrays(setup)
+        d = V - setup.P[:, None, :]
+        d2 = d[:, :, 0] * d[:, :, 0] + d[:, :, 1] * d[:, :, 1] + d[:, :, 2] * d[:, :, 2]
+        d2[np.arange(V.shape[1])[None, :] >= cnt[:, None]] = 0.0  # (padding; empty: r = 0)
+        return cls(setup, *_polygon_lists(V, cnt, lab), np.sqrt(d2.max(axis=1)).tolist())
 
     def poly(self, i):
         return self._polys[i], self._labels[i]
@@ -985,7 +1004,7 @@ def bound_setup(setup: Setup, stats: dict | None = None) -> Mesh:
     """
     st = {"screened": 0, "candidates": 0, "cuts": 0, "bands": 0, "rounds": 0}
     if setup.n <= ALL_PAIRS_MAX:
-        state = ListState(setup, *initial_polygons(setup))
+        state = ListState.initial(setup)
         state.run_bands(*_pairs(setup), st)
     else:
         state = State(setup, arrays=initial_arrays(setup))

@@ -143,13 +143,18 @@ def close_pairs(points: np.ndarray, radius: float):
         a, b = triu_pairs(n)
         return _within(points, a, b, radius)
     size = 1024.0 * radius
+    # the coordinates as rows (3, n): the same elementwise arithmetic, with the long axis
+    # inner, several times quicker for the per-coordinate steps (cells.T: _keys reads
+    # contiguous rows)
+    pts = points.T.copy()
     # half a cell below the lowest point, so that no point lies on a cell wall merely by
     # being the lowest (the wall look-up below is the expensive part for small inputs)
-    origin = _lowest(points) - 0.5 * size
-    rel = (points - origin) / size
+    origin = pts.min(axis=1) - 0.5 * size
+    rel = (pts - origin[:, None]) / size
     cells = np.floor(rel).astype(np.int64)
-    keys = _keys(cells)
-    order = np.argsort(keys, kind="stable")
+    keys = _keys(cells.T)
+    # (any sort: the pairs come out in another order or orientation, the same pairs)
+    order = np.argsort(keys)
     skeys = keys[order]
     starts = np.flatnonzero(np.concatenate(([True], skeys[1:] != skeys[:-1])))
     run = np.diff(np.append(starts, n))
@@ -159,7 +164,8 @@ def close_pairs(points: np.ndarray, radius: float):
     own, pos = _expand(np.arange(1, n + 1), np.repeat(starts + run, run))
     out_a, out_b = [order[own]], [order[pos]]
     frac = rel - cells
-    wall = ((frac < 1.0 / 1024.0) | (frac > 1.0 - 1.0 / 1024.0)).any(axis=1)
+    near = (frac < 1.0 / 1024.0) | (frac > 1.0 - 1.0 / 1024.0)
+    wall = near[0] | near[1] | near[2]
     if wall.any():
         qa, qb = neighbours(points, radius, np.flatnonzero(wall))
         out_a.append(qa)

@@ -484,6 +484,10 @@ def _plain_batch(ctx: _Context, sets: List[List[Faceton]]) -> List[Mesh]:
         jj.append((offs + b).ravel())
     ii = np.concatenate(ii)
     jj = np.concatenate(jj)
+    # (the floor and ceiling of a room, its opposite walls: parallel planes, which never
+    # interact, but within reach of each other and so tried by the loop)
+    keep = ~K.parallel_apart(setup, ii, jj)
+    ii, jj = ii[keep], jj[keep]
     diff = setup.P.take(ii, 0) - setup.P.take(jj, 0)  # (take: the same rows, quicker)
     dist = np.sqrt(np.einsum("ij,ij->i", diff, diff))
     state.run_bands(ii, jj, dist, np.rint(dist / setup.quantum).astype(np.int64),

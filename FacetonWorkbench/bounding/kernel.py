@@ -734,6 +734,24 @@ ONE_BAND = 128  # up to this many pairs, ListState.run_bands takes them in one b
 PARALLEL = 1e-12  # |n_a x n_b| below this: the planes are parallel
 
 
+def parallel_apart(setup: Setup, ii, jj):
+    """True for the pairs whose planes are parallel and distinct, which never interact
+    (:meth:`State._coplanar` returns False at once): :func:`_line_direction`'s and that
+    test's arithmetic, element by element on the normals' columns (so the same bits and
+    decisions, whichever faceton comes first). A caller that drops these pairs before the
+    loop (the leaves of a tree) saves them a pass each through it."""
+    N = setup.N.T.copy()  # (3, n): a column per coordinate, contiguous
+    a = [N[k].take(ii) for k in range(3)]
+    b = [N[k].take(jj) for k in range(3)]
+    ux = a[1] * b[2] - a[2] * b[1]
+    uy = a[2] * b[0] - a[0] * b[2]
+    uz = a[0] * b[1] - a[1] * b[0]
+    parallel = np.sqrt(ux * ux + uy * uy + uz * uz) < PARALLEL
+    dot = a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+    dj = setup.D.take(jj)
+    return parallel & (np.abs(setup.D.take(ii) - np.where(dot > 0, dj, -dj)) > setup.eps)
+
+
 def _line_direction(ni, nj):
     """The unit direction n_i x n_j / |n_i x n_j| of two planes' line (normals as tuples),
     or None when the planes are parallel (|n_i x n_j| < PARALLEL)."""

@@ -104,3 +104,19 @@ def test_assemble_sets_equals_each_set_assembled_alone(seed):
         assert m.edge_sources == want.edge_sources
         assert m.box_faces == want.box_faces and m.empty == want.empty
         o += len(x)
+
+
+@pytest.mark.parametrize("k", range(46))
+def test_parallel_apart_is_the_loops_decision(k):
+    """``parallel_apart`` (the pairs the leaf batch drops before the loop) marks exactly the
+    pairs the loop finds parallel (no line) and distinct (``_coplanar``'s first test)."""
+    setup = K.Setup(list(_scenes())[k], 0.0, None)
+    ii, jj = K.triu_pairs(setup.n)
+    got = K.parallel_apart(setup, ii, jj).tolist()
+    nrm, off = [tuple(v) for v in setup.N.tolist()], setup.D.tolist()
+    for (i, j), g in zip(zip(ii.tolist(), jj.tolist()), got):
+        for a, b in ((i, j), (j, i)):
+            dot = sum(x * y for x, y in zip(nrm[a], nrm[b]))
+            d = off[b] if dot > 0 else -off[b]
+            assert g == (K._line_direction(nrm[a], nrm[b]) is None
+                         and abs(off[a] - d) > setup.eps)

@@ -338,7 +338,11 @@ def _face_labels(on, cnt, setup: Setup):
 
 def initial_polygons(setup: Setup):
     """:func:`initial_arrays` as Python polygon lists (vertex tuples, edge labels)."""
-    V, cnt, lab = initial_arrays(setup)
+    return _polygon_lists(*initial_arrays(setup))
+
+
+def _polygon_lists(V, cnt, lab):
+    """Padded polygons as Python polygon lists (vertex tuples, edge labels)."""
     # all the corners at once, as tuples (zip of the coordinate columns: no list per corner
     # as V.tolist() makes), then cut per polygon
     valid = np.arange(V.shape[1])[None, :] < cnt[:, None]
@@ -571,7 +575,9 @@ class ListState(State):
     """The same loop on plain Python lists, for small scenes: below a few hundred pairs,
     numpy's per-call overhead costs more than the arithmetic it would vectorise."""
 
-    def __init__(self, setup: Setup, polys, labels):
+    def __init__(self, setup: Setup, polys, labels, radii=None):
+        """``radii``: the polygons' reach radii (:func:`polygon.radius`) when the caller
+        has them (:meth:`initial`)."""
         self.s = setup
         self.pts = list(map(tuple, setup.P.tolist()))
         self.nrm = list(map(tuple, setup.N.tolist()))
@@ -580,8 +586,21 @@ class ListState(State):
         self._polys = list(polys)
         self._labels = list(labels)
         self.cnt = [len(p) for p in self._polys]
-        self.r = [P.radius(p, self.pts[i]) if p else 0.0 for i, p in enumerate(self._polys)]
+        self.r = radii if radii is not None else \
+            [P.radius(p, self.pts[i]) if p else 0.0 for i, p in enumerate(self._polys)]
         self._stale = [0] * setup.n  # clips since the radius of a long polygon was measured
+
+    @classmethod
+    def initial(cls, setup: Setup) -> "ListState":
+        """The state of the initial polygons (:func:`initial_polygons`), their radii taken
+        on the padded arrays at once: the same products and sums as :func:`polygon.radius`,
+        element by element (so the same bits; the largest and its square root are exact
+        choices and correctly rounded), without a Python loop per polygon."""
+        V, cnt, lab = initial_arrays(setup)
+        d = V - setup.P[:, None, :]
+        d2 = d[:, :, 0] * d[:, :, 0] + d[:, :, 1] * d[:, :, 1] + d[:, :, 2] * d[:, :, 2]
+        d2[np.arange(V.shape[1])[None, :] >= cnt[:, None]] = 0.0  # (padding; empty: r = 0)
+        return cls(setup, *_polygon_lists(V, cnt, lab), np.sqrt(d2.max(axis=1)).tolist())
 
     def poly(self, i):
         return self._polys[i], self._labels[i]
@@ -713,6 +732,24 @@ class ListState(State):
 
 ONE_BAND = 128  # up to this many pairs, ListState.run_bands takes them in one band
 PARALLEL = 1e-12  # |n_a x n_b| below this: the planes are parallel
+
+
+def parallel_apart(setup: Setup, ii, jj):
+    """True for the pairs whose planes are parallel and distinct, which never interact
+    (:meth:`State._coplanar` returns False at once): :func:`_line_direction`'s and that
+    test's arithmetic, element by element on the normals' columns (so the same bits and
+    decisions, whichever faceton comes first). A caller that drops these pairs before the
+    loop (the leaves of a tree) saves them a pass each through it."""
+    N = setup.N.T.copy()  # (3, n): a column per coordinate, contiguous
+    a = [N[k].take(ii) for k in range(3)]
+    b = [N[k].take(jj) for k in range(3)]
+    ux = a[1] * b[2] - a[2] * b[1]
+    uy = a[2] * b[0] - a[0] * b[2]
+    uz = a[0] * b[1] - a[1] * b[0]
+    parallel = np.sqrt(ux * ux + uy * uy + uz * uz) < PARALLEL
+    dot = a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+    dj = setup.D.take(jj)
+    return parallel & (np.abs(setup.D.take(ii) - np.where(dot > 0, dj, -dj)) > setup.eps)
 
 
 def _line_direction(ni, nj):
@@ -985,7 +1022,7 @@ def bound_setup(setup: Setup, stats: dict | None = None) -> Mesh:
     """
     st = {"screened": 0, "candidates": 0, "cuts": 0, "bands": 0, "rounds": 0}
     if setup.n <= ALL_PAIRS_MAX:
-        state = ListState(setup, *initial_polygons(setup))
+        state = ListState.initial(setup)
         state.run_bands(*_pairs(setup), st)
     else:
         state = State(setup, arrays=initial_arrays(setup))

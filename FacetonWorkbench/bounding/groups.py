@@ -2668,7 +2668,7 @@ def _assemble(ctx: _Context, units: List[_Unit], lines) -> Mesh:
     group_names = sorted({ctx.names[k] for U in units for k in U.members})
     if not firsts:
         return Mesh(np.zeros((0, 3)), [], [], empty=tuple(group_names))
-    flat = np.concatenate(arrays)[picks]
+    flat = np.concatenate(arrays).take(picks, 0)  # (take: some 3x cheaper than [picks] here)
     if len(flat) <= 64:  # (every pair compared, as close_pairs does for so few points)
         uniq, inv = _fuse_few(flat.tolist(), merge)
     else:
@@ -2689,7 +2689,8 @@ def _assemble(ctx: _Context, units: List[_Unit], lines) -> Mesh:
         faces += [[fused[v] for v in f] for f in U.faces]
         owners += U.owner
         srcs += U.src
-    verts = flat[uniq]
+    # (uniq ascending: as many as the points only when every point is its own cluster)
+    verts = flat if len(uniq) == len(flat) else flat.take(uniq, 0)
     vt = verts.tolist()  # (rows of three floats, for the loops over few vertices)
     out_f, out_o, out_s, out_c = _clean_all(ctx, faces, owners, srcs, verts, vt)
     cleaned = list(out_f)
@@ -3328,10 +3329,14 @@ def _union(verts, a, b, n, tol):
             return None
     # and every vertex lies inside every edge's line within tol: corners alone miss a notch
     # spread over edges shorter than a few tol (near-coincident vertices), where each turn
-    # is tiny (found by the fuzz suite: a folded face that later cuts crossed four times)
-    for (p0, p1, p2), (e0, e1, e2), le in zip(P, E, L):
+    # is tiny (found by the fuzz suite: a folded face that later cuts crossed four times).
+    # The edge's own two ends are skipped: they give exactly 0.0 (w = 0, or w = e whose
+    # products cancel exactly), never below the limit -tol * le <= 0
+    m = len(P)
+    PP = P + P
+    for k, ((p0, p1, p2), (e0, e1, e2), le) in enumerate(zip(P, E, L)):
         lim = -tol * le
-        for r0, r1, r2 in P:
+        for r0, r1, r2 in PP[k + 2:k + m]:
             w0, w1, w2 = r0 - p0, r1 - p1, r2 - p2
             if (e1 * w2 - e2 * w1) * n0 + (e2 * w0 - e0 * w2) * n1 + (e0 * w1 - e1 * w0) * n2 < lim:
                 return None

@@ -2698,7 +2698,7 @@ def _assemble(ctx: _Context, units: List[_Unit], lines) -> Mesh:
     # the windings _clean found, for the faces _t_junctions left as they were (it replaces
     # the lists of those it changes)
     out_c = [cw if f is g else None for cw, f, g in zip(out_c, out_f, cleaned)]
-    table = _merge_coplanar(ctx, vt, out_f, out_o, out_s, out_c)
+    table = _merge_coplanar(ctx, verts, vt, out_f, out_o, out_s, out_c)
     # canonical order: by owner rank, then by smallest vertex (lexicographic)
     if len(out_f) < 64:  # few faces: plain min and indexing (numpy's cost per call dominates)
         low = [tuple(map(min, zip(*[vt[v] for v in f]))) for f in out_f]
@@ -3137,11 +3137,11 @@ def _first_rows(A: np.ndarray) -> np.ndarray:
     return np.sort(order[lead])
 
 
-def _merge_coplanar(ctx, vt, faces, owners, srcs, cws):
+def _merge_coplanar(ctx, verts, vt, faces, owners, srcs, cws):
     """Merge two faces of one faceton sharing an edge used by no other face, while the
-    union stays convex (G9). Faces are removed in place (lists shrink). ``vt``: the
-    vertices as lists of floats; ``cws``: whether each face runs clockwise about its owner's normal,
-    where known (else None). Returns the edge table (_edge_table) of the faces left, if
+    union stays convex (G9). Faces are removed in place (lists shrink). ``verts``: the
+    vertices, ``vt`` the same as lists of floats; ``cws``: whether each face runs
+    clockwise about its owner's normal, where known (else None). Returns the edge table (_edge_table) of the faces left, if
     the last search for pairs made one."""
     if len(set(owners)) == len(owners):  # no two faces of one faceton: no pair to merge
         return None
@@ -3155,15 +3155,26 @@ def _merge_coplanar(ctx, vt, faces, owners, srcs, cws):
     fresh = len(faces)
     # each face wound counter-clockwise (_wound) when first tried, kept until it changes
     wound: List[Optional[tuple]] = [None] * len(faces)
+    first_pass = True
     while True:
         merged = False
         dead = set()
-        pairs, table = _merge_pairs(faces, owners, len(vt))
-        for p, q, edge in pairs:
+        changed = set()  # the faces merged into during this pass
+        pairs, table, uses = _merge_pairs(faces, owners, len(vt))
+        # the first pass's pairs that _refused_at refuses, found for all at once (most
+        # pairs are refused there); a pair with a face changed since is tested as it is
+        sure = [False] * len(pairs)
+        if first_pass and uses is not None:
+            sure = _refused_all(verts, table, uses, cws, ctx.N[np.asarray(owners, dtype=np.int64)], ctx.merge)
+        first_pass = False
+        for (p, q, edge), refused in zip(pairs, sure):
             if p in dead or q in dead:
                 continue
             fk = (name[p], name[q])
             if fk in failed:
+                continue
+            if refused and p not in changed and q not in changed:
+                failed.add(fk)
                 continue
             n = nrm[owners[p]]
             wa = wound[p]
@@ -3180,6 +3191,7 @@ def _merge_coplanar(ctx, vt, faces, owners, srcs, cws):
                 continue
             faces[p], srcs[p] = res
             wound[p] = cws[p] = None
+            changed.add(p)
             name[p] = fresh
             fresh += 1
             dead.add(q)
@@ -3198,7 +3210,8 @@ def _merge_coplanar(ctx, vt, faces, owners, srcs, cws):
 def _merge_pairs(faces, owners, nv):
     """The pairs (p, q), p < q, of faces of one faceton sharing an edge used by no other
     face, in the order of the edges' first use (face by face, edge by edge), each with
-    that edge: (p, q, (a, b)), a < b; and the faces' edge table (_edge_table) if made."""
+    that edge: (p, q, (a, b)), a < b; and, if made, the faces' edge table (_edge_table)
+    and the pairs' two uses of their edges in it (arrays), else None, None."""
     ne = sum(map(len, faces))
     if ne < 400:
         # few edges: a dict of the edges' users (numpy's fixed cost per call would dominate)
@@ -3207,7 +3220,7 @@ def _merge_pairs(faces, owners, nv):
             for a, b in zip(f, f[1:] + f[:1]):
                 edge_users[(a, b) if a < b else (b, a)].append(fi)
         return [(u[0], u[1], e) for e, u in edge_users.items()
-                if len(u) == 2 and u[0] != u[1] and owners[u[0]] == owners[u[1]]], None
+                if len(u) == 2 and u[0] != u[1] and owners[u[0]] == owners[u[1]]], None, None
     # each key's users are its first two uses, the pairs ordered by the key's first use
     table = _edge_table(faces, nv)
     _, EA, EB, EF, u, w = table
@@ -3218,7 +3231,7 @@ def _merge_pairs(faces, owners, nv):
     first = u[ok]
     pairs = zip(P[ok].tolist(), Q[ok].tolist(),
                 zip(np.minimum(EA, EB)[first].tolist(), np.maximum(EA, EB)[first].tolist()))
-    return list(pairs), table
+    return list(pairs), table, (first, w[ok])
 
 
 def _edge_table(faces, nv):
@@ -3381,6 +3394,51 @@ def _refused_at(verts, fa, fb, edge, n, tol) -> bool:
         return False
     return _turns_right(verts, before, y, fa[(iy + 1) % ma], n, tol) or \
         _turns_right(verts, fa[ix - 1], x, after, n, tol)
+
+
+def _refused_all(verts, table, uses, cws, N, tol) -> List[bool]:
+    """_refused_at of every pair of _merge_pairs at once (the faces as the edge table
+    ``table`` has them; ``uses``: each pair's uses of its edge, in faces p and q), as a
+    list: False where a face's winding is not known (``cws`` None) and where _refused_at
+    would not be sure. ``N``: the faces' owners' normals, row by row.
+
+    The faces' vertices have no repeat (as _clean leaves them), so the neighbours of the
+    edge's ends are those of the edge's use in each face, read backwards in a face that
+    runs clockwise; the corners are tested with _turns_right's arithmetic, element by
+    element in the same order (the same bits)."""
+    L, EA, EB, EF, _, _ = table
+    eu, ew = uses
+    ne = len(EA)
+    starts = np.cumsum(L) - L
+    nxt = np.arange(1, ne + 1)
+    nxt[starts + L - 1] = starts
+    prv = np.arange(-1, ne - 1)
+    prv[starts] = starts + L - 1
+    fp, fq = EF[eu], EF[ew]
+    c = np.array(cws, dtype=float)  # (1.0 for True, 0.0 for False, NaN for None)
+    known = c == c
+    ca, cb = c[fp] == 1.0, c[fq] == 1.0
+    # face p counter-clockwise runs x -> y, its vertex after y and before x
+    x = np.where(ca, EB[eu], EA[eu])
+    y = np.where(ca, EA[eu], EB[eu])
+    a_next = np.where(ca, EA[prv[eu]], EB[nxt[eu]])
+    a_prev = np.where(ca, EB[nxt[eu]], EA[prv[eu]])
+    # face q counter-clockwise must run y -> x; its vertices before y and after x
+    runs_back = np.where(cb, EB[ew], EA[ew]) == y
+    before = np.where(cb, EB[nxt[ew]], EA[prv[ew]])
+    after = np.where(cb, EA[prv[ew]], EB[nxt[ew]])
+    ok = known[fp] & known[fq] & runs_back & (a_next != before) & (a_prev != after)
+    # both corners of every pair, (before, y, a's next) then (a's previous, x, after), in
+    # one go: each of p -> q -> r's coordinates as a row
+    (p0, p1, p2), (q0, q1, q2), (r0, r1, r2) = (
+        verts.take(np.concatenate(ends), 0).T for ends in ((before, a_prev), (y, x), (a_next, after)))
+    n0, n1, n2 = np.concatenate([N.take(fp, 0)] * 2).T
+    a0, a1, a2 = q0 - p0, q1 - p1, q2 - p2
+    b0, b1, b2 = r0 - q0, r1 - q1, r2 - q2
+    la = np.sqrt(a0 * a0 + a1 * a1 + a2 * a2)
+    lb = np.sqrt(b0 * b0 + b1 * b1 + b2 * b2)
+    right = (a1 * b2 - a2 * b1) * n0 + (a2 * b0 - a0 * b2) * n1 + (a0 * b1 - a1 * b0) * n2 < -tol * (la + lb)
+    return (ok & (right[:len(ok)] | right[len(ok):])).tolist()
 
 
 def _orient(verts, faces, srcs, uses=None):

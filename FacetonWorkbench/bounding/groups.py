@@ -2981,10 +2981,10 @@ def _t_junctions(ctx, verts, faces, srcs, lines):
     changed_at: Dict[int, set] = {}  # vertex -> the faces changed so far that hold it
     for li, (onl, tl) in enumerate(on_lines):
         cand = cand_of.get(li, set())
-        for v in onl:
-            cf = changed_at.get(v)
-            if cf:
-                cand |= cf
+        # (the line's vertices held by changed faces, few of them: one set intersection
+        # instead of a look-up per vertex)
+        for v in changed_at.keys() & onl:
+            cand |= changed_at[v]
         if not cand:
             continue
         onset = set(onl)

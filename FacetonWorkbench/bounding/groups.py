@@ -3489,23 +3489,22 @@ def _face_neighbours(faces, nv, uses=None):
     ne = sum(map(len, faces))
     start = [0, *accumulate(map(len, faces))]
     if uses is None and ne < 400:
-        # few edges: a dict of the edges' uses (face, whether it runs from the smaller id)
-        # by key (numpy's fixed cost per call would dominate)
-        edge_faces: Dict[tuple, list] = defaultdict(list)
-        edges = []  # (face, key) of every edge, in order
-        for fi, f in enumerate(faces):
-            for a, b in zip(f, f[1:] + f[:1]):
-                key = (a, b) if a < b else (b, a)
-                edges.append((fi, key))
-                edge_faces[key].append((fi, a < b))
-        other, same = [], []
-        for fi, key in edges:
-            users = edge_faces[key]
-            if len(users) != 2 or users[0][0] == users[1][0]:
-                other.append(-1); same.append(False)
-                continue
-            (g, gdir), (h, hdir) = users
-            other.append(h if g == fi else g); same.append(gdir == hdir)
+        # few edges: each key's uses (edge numbers) in a dict, then the two uses of each
+        # key used twice paired, as from the edge table below (numpy's fixed cost per call
+        # would dominate)
+        ends = [e for f in faces for e in zip(f, f[1:] + f[:1])]
+        EF = [fi for fi, f in enumerate(faces) for _ in f]
+        key_uses: Dict[int, list] = defaultdict(list)
+        for e, (a, b) in enumerate(ends):
+            key_uses[a * nv + b if a < b else b * nv + a].append(e)
+        other, same = [-1] * ne, [False] * ne
+        for es in key_uses.values():
+            if len(es) == 2:
+                u, w = es
+                if EF[u] != EF[w]:
+                    other[u], other[w] = EF[w], EF[u]
+                    (a, b), (c, d) = ends[u], ends[w]
+                    same[u] = same[w] = (a < b) == (c < d)
         return other, same, start
     # the same from the edge table: an edge used twice pairs its two uses
     if uses is None:

@@ -224,9 +224,14 @@ def _centroid(pts):
 
 def _inward(pts, n):
     """Per edge k of a convex polygon: (p_k, unit in-plane normal pointing inside)."""
-    c0, c1, c2 = _centroid(pts)
+    return list(_edge_normals(pts, n, _centroid(pts)))
+
+
+def _edge_normals(pts, n, c):
+    """:func:`_inward`'s pairs one edge at a time (``c``: the polygon's centroid), for the
+    tests that may stop at the first edge: a zero-length edge has none."""
+    c0, c1, c2 = c
     n0, n1, n2 = n
-    out = []
     for p, q in zip(pts, pts[1:] + pts[:1]):
         p0, p1, p2 = p
         e0, e1, e2 = q[0] - p0, q[1] - p1, q[2] - p2
@@ -236,8 +241,8 @@ def _inward(pts, n):
             continue
         if w0 * (c0 - p0) + w1 * (c1 - p1) + w2 * (c2 - p2) < 0:
             ln = -ln
-        out.append((p, (w0 / ln, w1 / ln, w2 / ln)))
-    return out
+        yield p, (w0 / ln, w1 / ln, w2 / ln)
+
 
 # ------------------------------------------------------------------------------------------
 # the tree
@@ -2467,21 +2472,10 @@ def _point_poly_dist(p, pts, n, c=None) -> float:
     ``c``: the polygon's centroid (:func:`_centroid`) when the caller has it."""
     h = _dot(_sub(p, pts[0]), n)
     q0, q1, q2 = p[0] - n[0] * h, p[1] - n[1] * h, p[2] - n[2] * h
-    c0, c1, c2 = _centroid(pts) if c is None else c
-    n0, n1, n2 = n
-    # inside every edge's half-plane: the distance to the plane. (Each edge's inward normal
-    # is :func:`_inward`'s, made and tested edge by edge with no list: the same arithmetic,
-    # and an edge the point lies outside of ends the test.)
-    for a, b in zip(pts, pts[1:] + pts[:1]):
-        a0, a1, a2 = a
-        e0, e1, e2 = b[0] - a0, b[1] - a1, b[2] - a2
-        w0, w1, w2 = n1 * e2 - n2 * e1, n2 * e0 - n0 * e2, n0 * e1 - n1 * e0  # n x (b - a)
-        ln = math.sqrt(w0 * w0 + w1 * w1 + w2 * w2)
-        if ln == 0.0:
-            continue
-        if w0 * (c0 - a0) + w1 * (c1 - a1) + w2 * (c2 - a2) < 0:
-            ln = -ln
-        if not (w0 / ln) * (q0 - a0) + (w1 / ln) * (q1 - a1) + (w2 / ln) * (q2 - a2) >= 0:
+    # inside every edge's half-plane: the distance to the plane (an edge the point lies
+    # outside of ends the test)
+    for (a0, a1, a2), (w0, w1, w2) in _edge_normals(pts, n, _centroid(pts) if c is None else c):
+        if not w0 * (q0 - a0) + w1 * (q1 - a1) + w2 * (q2 - a2) >= 0:
             break
     else:
         return abs(h)

@@ -1126,7 +1126,8 @@ class _Pieces:
             f = faces[fi]
             labs = [("e", a, b) if a < b else ("e", b, a) for a, b in zip(f, f[1:] + f[:1])]
             by_face[fi] = [len(pieces)]
-            pieces.append([list(f), labs, list(fsrc[fi]), fi])
+            # (the unit's own lists: a piece's lists are replaced, never changed in place)
+            pieces.append([f, labs, fsrc[fi], fi])
             box.append((tuple(lo), tuple(hi)))
         # cuts of one face by one plane (several faces of the partner faceton, e.g. pieces
         # left by an earlier pair, or coplanar facetons) share a line: ``line_group[k]``

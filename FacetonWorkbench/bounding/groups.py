@@ -543,17 +543,22 @@ class _Unit:
             Va = np.asarray(self.V, dtype=float) if Va is None else Va
             self.Va = Va
             if boxes is not None:
+                self._fbox = boxes
                 lo, hi = boxes
-            else:  # per face, over its vertices (min and max exact), in one reduceat (starts
-                # by accumulate and rows by take: cumsum and [] cost more on a unit's few faces)
+            else:
+                # the faces' vertices, one face after the other (rows by take: [] costs more
+                # on a unit's few faces); their boxes are made when first asked for (most
+                # small units never get past the unit box test of _find_cuts), the unit's
+                # box from the vertices now (min and max are exact: the same bits)
                 starts = list(accumulate(map(len, faces[:-1]), initial=0))
                 P = Va.take(np.fromiter(chain.from_iterable(faces), dtype=np.int64,
                                         count=starts[-1] + len(faces[-1])), 0)
-                lo, hi = np.minimum.reduceat(P, starts), np.maximum.reduceat(P, starts)
+                self._fbox, self._fpts = None, (P, starts)
+                lo, hi = P, P
         else:
             self.Va = np.zeros((0, 3))
             lo = hi = np.zeros((0, 3))
-        self.flo, self.fhi = lo, hi
+            self._fbox = (lo, hi)
         self.lo = lo.min(axis=0) if len(lo) else np.full(3, np.inf)
         self.hi = hi.max(axis=0) if len(hi) else np.full(3, -np.inf)
         # the box as lists, its top grown by merge (for the first test of _find_cuts)
@@ -561,6 +566,24 @@ class _Unit:
         self._comp = None
         self._comp_of = comp
         self._members = None
+
+    @property
+    def flo(self) -> np.ndarray:
+        """Per face, the low corner of its box (over its vertices)."""
+        return (self._fbox or self._face_boxes())[0]
+
+    @property
+    def fhi(self) -> np.ndarray:
+        """Per face, the high corner of its box."""
+        return (self._fbox or self._face_boxes())[1]
+
+    def _face_boxes(self):
+        """The faces' boxes from the vertices :meth:`set_mesh` kept, in one reduceat each
+        (starts by accumulate: cumsum costs more on a unit's few faces)."""
+        P, starts = self._fpts
+        self._fbox = (np.minimum.reduceat(P, starts), np.maximum.reduceat(P, starts))
+        self._fpts = None
+        return self._fbox
 
     def inward(self, ids, pts, n):
         """:func:`_inward` of the polygon ``ids`` (points ``pts``) with its owner's normal

@@ -762,6 +762,8 @@ def _line_direction(ni, nj):
     if ln < PARALLEL:
         return None
     return ux / ln, uy / ln, uz / ln
+
+
 STALE_CLIPS = 8  # a long polygon's reach radius is measured again after this many clips
 
 
